@@ -5,7 +5,10 @@
 
 #include "contact/contact_shapes.hpp"
 #include "grainpack/contact/polytope_sat.hpp"
+#include "grainpack/contact/narrowphase.hpp"
+#include "grainpack/shapes/convex_polyhedron.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
+#include "grainpack/shapes/random_octahedron.hpp"
 
 using namespace grainpack;
 using namespace grainpack::testing;
@@ -97,4 +100,97 @@ TEST_CASE("polytope SAT: size limits send large polytopes elsewhere", "[contact]
   const ConvexPolyhedron many = ConvexPolyhedron::from_points(points);
   CHECK_FALSE(detail::sat_fits(many));
   CHECK(detail::sat_fits(make_box(1, 1, 1)));
+}
+
+TEST_CASE("polytope SAT: the kept edge table equals the one rebuilt from the face loops", "[contact]") {
+  Rng rng(17);
+  for (int trial = 0; trial < 5; ++trial) {
+    const ConvexPolyhedron p = random_octahedron(rng, 1.0);
+    std::array<detail::SatEdge, detail::sat_max_edges> kept, rebuilt;
+    const int count = detail::sat_edges(p, kept);
+    REQUIRE(count == detail::sat_edges_from_loops(p, rebuilt));
+    const auto key = [](const detail::SatEdge& e) { return std::array{e.vertex0, e.vertex1, e.face0, e.face1}; };
+    std::vector<std::array<int, 4>> a, b;
+    for (int e = 0; e < count; ++e) a.push_back(key(kept[e])), b.push_back(key(rebuilt[e]));
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    CHECK(a == b);
+  }
+}
+
+namespace {
+
+/// Pose with a rotation of `angle` about `axis`.
+Pose posed(const Vec3& position, double angle = 0.0, const Vec3& axis = Vec3::UnitX()) {
+  return Pose{position, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()))};
+}
+
+}  // namespace
+
+TEST_CASE("collide: a face resting on a face gets the centre of the contact patch", "[contact]") {
+  // A unit cube (half side 0.5) pressed 0.01 into the top face (z = 2) of a cube of half side 2,
+  // off centre: the patch is the small cube's whole bottom face, so the point is its centre at
+  // mid-depth, whichever of the two solids is A.
+  const ConvexPolyhedron big = ConvexPolyhedron::from_points(make_box(2, 2, 2).vertices());
+  const TestPolytope small = make_box(0.5, 0.5, 0.5);
+  const Vec3 expected(0.7, -0.4, 2.0 - 0.005);
+  const Pose pa = posed(Vec3::Zero());
+  const Pose pb = posed(Vec3(0.7, -0.4, 2.5 - 0.01));
+  const Contact ab = collide(big, pa, small, pb);
+  REQUIRE(ab.status == ContactStatus::overlap);
+  CHECK(ab.depth == Approx(0.01).epsilon(1e-12));
+  CHECK((ab.point - expected).norm() < 1e-12);
+  const Contact ba = collide(small, pb, big, pa);
+  REQUIRE(ba.status == ContactStatus::overlap);
+  CHECK((ba.point - expected).norm() < 1e-12);
+
+  // Two equal cubes, one turned 45 degrees about the common normal: the patch is a regular
+  // octagon, centred on the axis.
+  const TestPolytope cube = make_box(0.5, 0.5, 0.5);
+  const Contact crossed = collide(cube, posed(Vec3::Zero()), cube, posed(Vec3(0, 0, 0.99), std::numbers::pi / 4, Vec3::UnitZ()));
+  REQUIRE(crossed.status == ContactStatus::overlap);
+  CHECK((crossed.point - Vec3(0, 0, 0.495)).norm() < 1e-12);
+}
+
+TEST_CASE("collide: the polytope contact point moves continuously as a face rocks", "[contact]") {
+  // Deepest-vertex contact points jump from one corner to the opposite one when a resting face
+  // tilts through level; the patch centre must move by O(tilt) instead. Tilts of +-1e-6 rad
+  // about a diagonal of a unit cube resting on a large one, and on a wall.
+  const TestPolytope big = make_box(3, 3, 1);
+  const TestPolytope cube = make_box(0.5, 0.5, 0.5);
+  const Vec3 axis = Vec3(1, 1, 0).normalized();
+  const Plane floor = Plane::through(Vec3(0, 0, 1), Vec3::UnitZ());
+  std::vector<Vec3> pair_points, wall_points;
+  for (const double tilt : {-1e-6, 0.0, 1e-6}) {
+    const Pose pb = posed(Vec3(0.2, 0.1, 1.49), tilt, axis);
+    const Contact c = collide(big, posed(Vec3::Zero()), cube, pb);
+    REQUIRE(c.status == ContactStatus::overlap);
+    pair_points.push_back(c.point);
+    const Contact w = collide_plane(cube, pb, floor);
+    REQUIRE(w.status == ContactStatus::overlap);
+    wall_points.push_back(w.point);
+  }
+  for (std::size_t k = 0; k + 1 < pair_points.size(); ++k) {
+    CHECK((pair_points[k + 1] - pair_points[k]).norm() < 1e-3);
+    CHECK((wall_points[k + 1] - wall_points[k]).norm() < 1e-3);
+  }
+  // And the level case is the face centre at mid-depth.
+  CHECK((pair_points[1] - Vec3(0.2, 0.1, 0.995)).norm() < 1e-12);
+  CHECK((wall_points[1] - Vec3(0.2, 0.1, 0.995)).norm() < 1e-12);
+}
+
+TEST_CASE("collide: crossed edges meet at the midpoint of their closest points", "[contact]") {
+  // Cube A turned 45 degrees about x: its top is the edge (x, 0, h), h = sqrt(1/2). Cube B
+  // turned 45 degrees about y: its bottom is an edge along y. Lowered 0.02 onto A, off centre,
+  // the two edges cross and their axis (z) is the minimum one.
+  const TestPolytope cube = make_box(0.5, 0.5, 0.5);
+  const double h = std::sqrt(0.5);
+  const Pose pa = posed(Vec3::Zero(), std::numbers::pi / 4, Vec3::UnitX());
+  const Pose pb = posed(Vec3(0.1, -0.2, 2 * h - 0.02), std::numbers::pi / 4, Vec3::UnitY());
+  const Contact c = collide(cube, pa, cube, pb);
+  REQUIRE(c.status == ContactStatus::overlap);
+  CHECK(c.depth == Approx(0.02).epsilon(1e-9));
+  // B's bottom edge is the line (0.1, y, h - 0.02): the closest points are (0.1, 0, h) and
+  // (0.1, 0, h - 0.02).
+  CHECK((c.point - Vec3(0.1, 0.0, h - 0.01)).norm() < 1e-12);
 }

@@ -49,8 +49,10 @@ inline Contact sphere_sphere(double radius_a, const Vec3& pa, double radius_b, c
 ///
 /// World frame. `normal` = -plane.normal (from the shape into the wall: moving the wall by
 /// depth * normal separates them). `point` lies midway between the shape's deepest point and
-/// the wall surface; for a Polytope it is the mean of all vertices as deep as the deepest
-/// (within 1e-9 of its size), so a face resting on the wall gets its centre, not a corner.
+/// the wall surface; for a Polytope it is the centre of the vertices below the wall, weighted
+/// by detail::contact_patch_weight of their depth and lifted to mid-depth, so a face resting on the wall gets its centre,
+/// and the point moves continuously as the body rocks (the deepest vertex alone would jump
+/// across the face, and the torque with it).
 /// Precondition: plane.normal has unit length (Plane::through guarantees it).
 template <SupportMap S>
 Contact collide_plane(const S& shape, const Pose& pose, const Plane& plane) {
@@ -60,40 +62,35 @@ Contact collide_plane(const S& shape, const Pose& pose, const Plane& plane) {
     if (n.dot(pose.position) - plane.offset >= shape.bounding_radius()) return contact;
   }
   Vec3 deepest;
-  double depth = 0.0;
   if constexpr (detail::is_sphere_v<S>) {
     deepest = pose.position - shape.radius() * n;
-    depth = plane.offset - n.dot(deepest);
   } else {
     const Mat3 rotation = pose.orientation.toRotationMatrix();
-    const Vec3 local_down = rotation.transpose() * Vec3(-n);
-    deepest = pose.position + rotation * Vec3(shape.support(local_down));
-    // The depth from the support point itself: the average below may sit up to the feature
-    // tolerance higher.
-    depth = plane.offset - n.dot(deepest);
-    if constexpr (Polytope<S>) {
-      // Average the support feature (vertex, edge or face) for a torque-free resting contact.
-      const auto& vertices = shape.vertices();
-      double lowest = local_down.dot(rotation.transpose() * (deepest - pose.position));
-      double tolerance = 1e-9;
-      if constexpr (requires { shape.bounding_radius(); }) tolerance *= shape.bounding_radius();
-      Vec3 sum = Vec3::Zero();
-      std::size_t count = 0;
-      for (std::size_t i = 0; i < vertices.size(); ++i) {
-        const Vec3 v = vertices[i];
-        if (local_down.dot(v) >= lowest - tolerance) {
-          sum += v;
-          ++count;
-        }
-      }
-      if (count > 0) deepest = pose.position + rotation * (sum / static_cast<double>(count));
-    }
+    deepest = pose.position + rotation * Vec3(shape.support(Vec3(rotation.transpose() * Vec3(-n))));
   }
+  const double depth = plane.offset - n.dot(deepest);
   if (!(depth > 0.0)) return contact;
   contact.status = ContactStatus::overlap;
   contact.depth = depth;
   contact.normal = -n;
   contact.point = deepest + 0.5 * depth * n;
+  if constexpr (Polytope<S>) {
+    const Mat3 rotation = pose.orientation.toRotationMatrix();
+    const Vec3 up = rotation.transpose() * n;                    // body frame
+    const double surface = plane.offset - n.dot(pose.position);  // the wall is up . x = surface
+    Vec3 weighted = Vec3::Zero();
+    double weight = 0.0;
+    for (const auto& vertex : shape.vertices()) {
+      const Vec3 v = vertex;
+      const double below = surface - up.dot(v);
+      if (below > 0.0) {
+        const double w = detail::contact_patch_weight(below);
+        weighted += w * (v + 0.5 * below * up);
+        weight += w;
+      }
+    }
+    if (weight > 0.0) contact.point = pose.position + rotation * (weighted / weight);
+  }
   return contact;
 }
 

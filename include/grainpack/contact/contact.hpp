@@ -31,4 +31,16 @@ struct Contact {
   Vec3 point = Vec3::Zero();    ///< contact point, midway through the overlap
 };
 
+namespace detail {
+
+/// Weight of a point `below` (> 0) under a surface in a contact patch's force point. Any
+/// weight that vanishes at zero depth moves the point continuously as points enter the patch.
+/// Linear weights let a frictional face contact rock in a self-sustained cycle (a cube on a 20
+/// degree incline with mu = 0.5 crept at 6 mm/s); squared weights settle it (tests/dem
+/// test_world, incline). Higher powers approach the deepest vertex, the force point that
+/// matches a potential of the depth, but move faster across near-ties.
+inline double contact_patch_weight(double below) { return below * below; }
+
+}  // namespace detail
+
 }  // namespace grainpack

@@ -306,8 +306,7 @@ Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bo
   handled = false;
   if (!sat_fits(a) || !sat_fits(b)) return contact;
   const Mat3 ra = pa.orientation.toRotationMatrix();
-  const Mat3 rb = pb.orientation.toRotationMatrix();
-  const Mat3 r = ra.transpose() * rb;
+  const Mat3 r = ra.transpose() * pb.orientation.toRotationMatrix();
   const Vec3 t = ra.transpose() * (pb.position - pa.position);
   const SatResult sat = polytope_sat_local(a, b, r, t);
   if (!sat.valid) return contact;
@@ -317,9 +316,7 @@ Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bo
   contact.status = ContactStatus::overlap;
   contact.depth = sat.depth;
   contact.normal = n;
-  const Vec3 deepest_a = world_support(a, ra, pa.position, n);
-  const Vec3 deepest_b = world_support(b, rb, pb.position, Vec3(-n));
-  contact.point = 0.5 * (deepest_a + deepest_b);
+  contact.point = ra * polytope_contact_point_local(a, b, r, t, sat) + pa.position;
   return contact;
 }
 
@@ -350,7 +347,8 @@ Contact general_collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
 ///
 /// Result: status overlap with depth = minimum translation distance (> 0; MPR's is along the
 /// centre line instead), unit normal from A to B (moving B by depth * normal separates them) and
-/// a point midway between A's deepest point along the normal and B's against it; or separated;
+/// a point midway between A's deepest point along the normal and B's against it (for two
+/// Polytopes: the centre of the contact patch, polytope_contact_point_local); or separated;
 /// or failed when a method did not converge (depth, normal and point then hold its best
 /// estimate, never NaN). Never throws; the exact paths never allocate (libccd's EPA does).
 template <Shape A, Shape B>

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 
 #include "grainpack/contact/contact.hpp"
 #include "grainpack/shapes/concepts.hpp"
@@ -44,7 +45,7 @@ bool sat_fits(const P& p) {
 /// Edges of `p` with their adjacent faces, from the counter-clockwise face loops. Returns the
 /// count, or -1 if the loops do not close into a convex polyhedron (an edge without a twin).
 template <Polytope P>
-int sat_edges(const P& p, std::array<SatEdge, sat_max_edges>& edges) {
+int sat_edges_from_loops(const P& p, std::array<SatEdge, sat_max_edges>& edges) {
   int count = 0;
   const auto& faces = p.faces();
   // First pass: each edge once, from the half-edge whose start index is the smaller.
@@ -83,6 +84,25 @@ int sat_edges(const P& p, std::array<SatEdge, sat_max_edges>& edges) {
   return count;
 }
 
+/// Edges of `p` with their adjacent faces: the shape's own table when it keeps one
+/// (ConvexPolyhedron::edge_faces), else from the counter-clockwise face loops. Returns the count,
+/// or -1 if the loops do not close into a convex polyhedron (an edge without a twin).
+template <Polytope P>
+int sat_edges(const P& p, std::array<SatEdge, sat_max_edges>& edges) {
+  if constexpr (requires { p.edges()[0][1]; p.edge_faces()[0][1]; }) {
+    const auto& vertex_pairs = p.edges();
+    const auto& face_pairs = p.edge_faces();
+    if (vertex_pairs.size() > sat_max_edges || face_pairs.size() != vertex_pairs.size()) return -1;
+    for (std::size_t e = 0; e < vertex_pairs.size(); ++e) {
+      edges[e] = {static_cast<int>(vertex_pairs[e][0]), static_cast<int>(vertex_pairs[e][1]),
+                  static_cast<int>(face_pairs[e][0]), static_cast<int>(face_pairs[e][1])};
+    }
+    return static_cast<int>(vertex_pairs.size());
+  } else {
+    return sat_edges_from_loops(p, edges);
+  }
+}
+
 /// Plane offset of face f: the shape's own table when it has one, else from a vertex of the face.
 template <Polytope P>
 double sat_face_offset(const P& p, std::size_t f) {
@@ -105,12 +125,19 @@ inline bool is_minkowski_face(const Vec3& a, const Vec3& b, const Vec3& b_x_a, c
   return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
 }
 
+/// Which pair of features gave the minimum: a face of A (B's deepest vertices against it), a
+/// face of B, or an edge of each.
+enum class SatFeature { face_of_a, face_of_b, edge_pair };
+
 /// Outcome of the separating-axis test in A's body frame.
 struct SatResult {
   bool separated = true;
   bool valid = true;            // false: ill-formed face loops (use another method)
   double depth = 0.0;           // min h_D over the axes (> 0 when overlapping)
   Vec3 axis = Vec3::UnitX();    // unit, A's body frame, from A to B
+  SatFeature feature = SatFeature::face_of_a;
+  int face = -1;                // the face, for face_of_a / face_of_b
+  SatEdge edge_a{}, edge_b{};   // the edges, for edge_pair
 };
 
 /// Separating-axis test of polytope A (at the origin of its frame, identity rotation) against
@@ -143,6 +170,8 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     if (h < best) {
       best = h;
       best_axis = n;
+      result.feature = SatFeature::face_of_a;
+      result.face = static_cast<int>(f);
     }
   }
   // Negated face normals of B: u = -m, h_D(u) = o_B + m . t - min_vA m . vA.
@@ -157,6 +186,8 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     if (h < best) {
       best = h;
       best_axis = -m;
+      result.feature = SatFeature::face_of_b;
+      result.face = static_cast<int>(f);
     }
   }
 
@@ -193,6 +224,9 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
       if (h < best) {
         best = h;
         best_axis = axis;
+        result.feature = SatFeature::edge_pair;
+        result.edge_a = ea[i];
+        result.edge_b = eb[j];
       }
     }
   }
@@ -200,6 +234,123 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
   result.depth = best;
   result.axis = best_axis;
   return result;
+}
+
+/// Closest points of segments p0-p1 and q0-q1 (Ericson, Real-Time Collision Detection, 5.1.9).
+inline std::pair<Vec3, Vec3> closest_points_of_segments(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                                        const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double c = d1.dot(r), b = d1.dot(d2);
+  const double denominator = a * e - b * b;  // >= 0; 0 for parallel edges
+  double s = denominator > 1e-14 * a * e ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
+  double u = (b * s + f) / e;
+  if (u < 0.0) {
+    u = 0.0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (u > 1.0) {
+    u = 1.0;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return {p0 + s * d1, q0 + u * d2};
+}
+
+/// Contact point, in A's body frame, of an overlap found by polytope_sat_local with the same
+/// arguments: the centre of the contact patch. For a face axis the other body's most opposed
+/// face is clipped to the reference face's prism (Sutherland-Hodgman) and its points below
+/// the reference plane are averaged, weighted by contact_patch_weight of their depth and lifted
+/// to mid-depth; for an edge pair, the midpoint of the edges' closest points.
+///
+/// Why not the deepest vertex: in face-to-face contact which vertex is deepest flips with tiny
+/// rotations, so the force point, and the torque, would jump across the face and pump energy
+/// into the packing (an overlap grew from 0.5% to 30% of the radius within a few steps in the
+/// compaction of octahedra). The weights make the point move continuously: a point that starts
+/// to penetrate enters with weight zero.
+template <Polytope A, Polytope B>
+Vec3 polytope_contact_point_local(const A& a, const B& b, const Mat3& r, const Vec3& t,
+                                  const SatResult& sat) {
+  const auto vertex_a = [&](int i) { return Vec3(a.vertices()[static_cast<std::size_t>(i)]); };
+  const auto vertex_b = [&](int i) { return Vec3(r * Vec3(b.vertices()[static_cast<std::size_t>(i)]) + t); };
+  const Vec3& n = sat.axis;
+  if (sat.feature == SatFeature::edge_pair) {
+    const auto [on_a, on_b] = closest_points_of_segments(vertex_a(sat.edge_a.vertex0), vertex_a(sat.edge_a.vertex1),
+                                                         vertex_b(sat.edge_b.vertex0), vertex_b(sat.edge_b.vertex1));
+    return 0.5 * (on_a + on_b);
+  }
+  const bool reference_is_a = sat.feature == SatFeature::face_of_a;
+  // Reference face: outward normal, plane offset and loop; incident face: the other body's face
+  // whose normal is most opposed to the reference normal.
+  const Vec3 reference_normal = reference_is_a ? n : Vec3(-n);
+  std::array<Vec3, sat_max_vertices> reference;
+  std::size_t reference_count = 0;
+  const auto& reference_loop = reference_is_a ? a.faces()[static_cast<std::size_t>(sat.face)]
+                                              : b.faces()[static_cast<std::size_t>(sat.face)];
+  for (const auto i : reference_loop) {
+    reference[reference_count++] = reference_is_a ? vertex_a(static_cast<int>(i)) : vertex_b(static_cast<int>(i));
+  }
+  const double reference_offset =
+      reference_is_a ? sat_face_offset(a, static_cast<std::size_t>(sat.face))
+                     : sat_face_offset(b, static_cast<std::size_t>(sat.face)) + reference_normal.dot(t);
+
+  std::array<Vec3, 2 * sat_max_vertices> polygon;
+  std::array<Vec3, 2 * sat_max_vertices> clipped;
+  std::size_t count = 0;
+  {
+    const auto& faces = reference_is_a ? b.faces() : a.faces();
+    const auto& normals = reference_is_a ? b.face_normals() : a.face_normals();
+    std::size_t incident = 0;
+    double most_opposed = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const Vec3 m = reference_is_a ? Vec3(r * Vec3(normals[f])) : Vec3(normals[f]);
+      const double alignment = m.dot(reference_normal);
+      if (alignment < most_opposed) {
+        most_opposed = alignment;
+        incident = f;
+      }
+    }
+    for (const auto i : faces[incident]) {
+      polygon[count++] = reference_is_a ? vertex_b(static_cast<int>(i)) : vertex_a(static_cast<int>(i));
+    }
+  }
+  // Clip to the side planes (edge x normal points out of a counter-clockwise loop).
+  for (std::size_t k = 0; k < reference_count && count > 0; ++k) {
+    const Vec3& q = reference[k];
+    const Vec3 side = (reference[(k + 1) % reference_count] - q).cross(reference_normal);
+    std::size_t kept = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      const Vec3& p0 = polygon[j];
+      const Vec3& p1 = polygon[(j + 1) % count];
+      const double s0 = side.dot(p0 - q);
+      const double s1 = side.dot(p1 - q);
+      if (s0 <= 0.0) clipped[kept++] = p0;
+      if ((s0 < 0.0 && s1 > 0.0) || (s0 > 0.0 && s1 < 0.0)) {
+        clipped[kept++] = p0 + (s0 / (s0 - s1)) * (p1 - p0);
+      }
+    }
+    std::copy_n(clipped.begin(), kept, polygon.begin());
+    count = kept;
+  }
+  Vec3 weighted = Vec3::Zero();
+  double weight = 0.0;
+  for (std::size_t j = 0; j < count; ++j) {
+    const double below = reference_offset - reference_normal.dot(polygon[j]);
+    if (below > 0.0) {
+      const double w = contact_patch_weight(below);
+      weighted += w * (polygon[j] + 0.5 * below * reference_normal);
+      weight += w;
+    }
+  }
+  if (weight > 0.0) return weighted / weight;
+  // No incident point inside the reference prism (a vertex or an edge grazing the face's rim):
+  // midway between the deepest vertices.
+  Vec3 deepest_a = vertex_a(0), deepest_b = vertex_b(0);
+  for (std::size_t i = 1; i < a.vertices().size(); ++i) {
+    if (n.dot(vertex_a(static_cast<int>(i))) > n.dot(deepest_a)) deepest_a = vertex_a(static_cast<int>(i));
+  }
+  for (std::size_t i = 1; i < b.vertices().size(); ++i) {
+    if (n.dot(vertex_b(static_cast<int>(i))) < n.dot(deepest_b)) deepest_b = vertex_b(static_cast<int>(i));
+  }
+  return 0.5 * (deepest_a + deepest_b);
 }
 
 }  // namespace grainpack::detail

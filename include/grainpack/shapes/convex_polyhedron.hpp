@@ -196,6 +196,9 @@ class ConvexPolyhedron {
   const std::vector<double>& face_offsets() const { return face_offsets_; }
   /// Each edge once, as vertex indices {a, b} with a < b, sorted.
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }
+  /// The faces on either side of each edge of edges(): {the face whose loop runs a -> b, the
+  /// face whose loop runs b -> a}. Kept so that contact queries need not rebuild it.
+  const std::vector<std::array<int, 2>>& edge_faces() const { return edge_faces_; }
   /// Vertices joined to each vertex by an edge, sorted.
   const std::vector<std::vector<int>>& vertex_neighbors() const { return vertex_neighbors_; }
   /// Centroid in the frame of the input vertices or points: input = body + centroid_offset().
@@ -495,6 +498,19 @@ class ConvexPolyhedron {
       }
     }
     std::sort(edges_.begin(), edges_.end());
+    std::vector<std::array<int, 3>> half_edges;  // {from, to, face}, sorted for lookup
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const std::vector<int>& face = faces_[f];
+      for (std::size_t k = 0; k < face.size(); ++k) {
+        half_edges.push_back({face[k], face[(k + 1) % face.size()], static_cast<int>(f)});
+      }
+    }
+    std::sort(half_edges.begin(), half_edges.end());
+    const auto face_of = [&](int from, int to) {  // validated above: every half-edge has a twin
+      return (*std::lower_bound(half_edges.begin(), half_edges.end(), std::array<int, 3>{from, to, -1}))[2];
+    };
+    edge_faces_.clear();
+    for (const auto& [a, b] : edges_) edge_faces_.push_back({face_of(a, b), face_of(b, a)});
     vertex_neighbors_.assign(n, {});
     for (const auto& [a, b] : edges_) {
       vertex_neighbors_[static_cast<std::size_t>(a)].push_back(b);
@@ -548,6 +564,7 @@ class ConvexPolyhedron {
   std::vector<Vec3> face_normals_;
   std::vector<double> face_offsets_;
   std::vector<std::array<int, 2>> edges_;
+  std::vector<std::array<int, 2>> edge_faces_;
   std::vector<std::vector<int>> vertex_neighbors_;
   std::vector<int> climb_begin_;  // vertices sharing a face with vertex i:
   std::vector<int> climb_list_;   // climb_list_[climb_begin_[i] .. climb_begin_[i + 1])
