@@ -144,10 +144,9 @@ TEST_CASE("Compaction: progress is reported and a stop is clean", "[packing][com
 // zone lowers the mean), with the numbers reported rather than checked against the literature:
 // Donev et al. 2004 find about 0.735 for 1.25:1:0.8 ellipsoids, Baker & Kudrolli 2010 0.64-0.67
 // for dense frictional tetrahedra, cubes and octahedra. Hidden: minutes each in Release (the
-// ellipsoids 210 s). The polytope runs are [!mayfail]: they currently end in a World blow-up
-// (a pair overlap growing from 0.5% to 30% within a few steps while the compression is paused,
-// at phi 0.52-0.58, with no narrowphase failure, also at half the time step), which points at
-// the single-point polytope contact of the DEM stepper injecting energy, not at this protocol.
+// ellipsoids 210 s). Measured after the polytope contact moved to the patch centre: cement
+// octahedra 0.602, the revised nine-polyhedra mix 0.604, overlaps under 0.7% of the radius
+// (before, both ended in a World blow-up at phi 0.52-0.58).
 TEST_CASE("Compaction: gravel ellipsoids jam (value reported)", "[packing][compaction][slow][.]") {
   const CompactionResult r = jam(gravel_ellipsoid_set(), 300, uniform_by_volume(1e-3, 2e-3));
   WARN("gravel ellipsoids: phi " << r.packing_fraction << ", " << r.steps << " steps, " << r.wall_seconds << " s");
@@ -156,7 +155,7 @@ TEST_CASE("Compaction: gravel ellipsoids jam (value reported)", "[packing][compa
   CHECK(r.packing_fraction < 0.8);
 }
 
-TEST_CASE("Compaction: cement octahedra jam (value reported)", "[packing][compaction][slow][.][!mayfail]") {
+TEST_CASE("Compaction: cement octahedra jam (value reported)", "[packing][compaction][slow][.]") {
   const CompactionResult r = jam(cement_octahedron_set(), 300, uniform_by_volume(1e-3, 2e-3));
   WARN("cement octahedra: phi " << r.packing_fraction << ", " << r.steps << " steps, " << r.wall_seconds << " s");
   CHECK(r.status == CompactionStatus::jammed);
@@ -164,7 +163,7 @@ TEST_CASE("Compaction: cement octahedra jam (value reported)", "[packing][compac
   CHECK(r.packing_fraction < 0.8);
 }
 
-TEST_CASE("Compaction: nine-polyhedra mix jams (value reported)", "[packing][compaction][slow][.][!mayfail]") {
+TEST_CASE("Compaction: nine-polyhedra mix jams (value reported)", "[packing][compaction][slow][.]") {
   const CompactionResult r = jam(nine_polyhedra_set(Table2Column::revised), 300, uniform_by_volume(1e-3, 2e-3));
   WARN("nine polyhedra (revised): phi " << r.packing_fraction << ", " << r.steps << " steps, " << r.wall_seconds
                                         << " s");

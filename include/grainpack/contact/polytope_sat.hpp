@@ -120,9 +120,10 @@ inline bool is_minkowski_face(const Vec3& a, const Vec3& b, const Vec3& b_x_a, c
                               const Vec3& d, const Vec3& d_x_c) {
   const double cba = c.dot(b_x_a);
   const double dba = d.dot(b_x_a);
+  if (!(cba * dba < 0.0)) return false;  // most pairs fail here: skip the other two products
   const double adc = a.dot(d_x_c);
   const double bdc = b.dot(d_x_c);
-  return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
+  return adc * bdc < 0.0 && cba * bdc > 0.0;
 }
 
 /// Which pair of features gave the minimum: a face of A (B's deepest vertices against it), a
@@ -156,6 +157,16 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
 
   std::array<Vec3, sat_max_vertices> vb;
   for (std::size_t i = 0; i < count_vb; ++i) vb[i] = r * Vec3(vb_body[i]) + t;
+
+  // Most broadphase candidates are apart, and the centre line separates many of them: test it
+  // first (any axis on which the projections do not meet proves separation).
+  {
+    double reach_a = -std::numeric_limits<double>::infinity();
+    double reach_b = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < count_va; ++i) reach_a = std::max(reach_a, t.dot(Vec3(va[i])));
+    for (std::size_t i = 0; i < count_vb; ++i) reach_b = std::min(reach_b, t.dot(vb[i]));
+    if (reach_a < reach_b) return result;
+  }
 
   double best = std::numeric_limits<double>::infinity();
   Vec3 best_axis = Vec3::UnitX();
@@ -201,8 +212,10 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     return result;
   }
   // B's Gauss map is negated for D = A - B; its arc ends are -c, -d and (-d) x (-c) = d x c.
-  std::array<Vec3, sat_max_edges> direction_b;
+  std::array<Vec3, sat_max_edges> arc_start_b, arc_end_b, direction_b;  // contiguous for the loop
   for (int j = 0; j < count_eb; ++j) {
+    arc_start_b[j] = -nb[eb[j].face0];
+    arc_end_b[j] = -nb[eb[j].face1];
     direction_b[j] = nb[eb[j].face1].cross(nb[eb[j].face0]);
   }
   for (int i = 0; i < count_ea; ++i) {
@@ -211,9 +224,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     const Vec3 direction_a = na1.cross(na0);
     const Vec3 pa = va[ea[i].vertex0];
     for (int j = 0; j < count_eb; ++j) {
-      const Vec3 c = -nb[eb[j].face0];
-      const Vec3 d = -nb[eb[j].face1];
-      if (!is_minkowski_face(na0, na1, direction_a, c, d, direction_b[j])) continue;
+      if (!is_minkowski_face(na0, na1, direction_a, arc_start_b[j], arc_end_b[j], direction_b[j])) continue;
       Vec3 axis = direction_a.cross(direction_b[j]);
       const double length = axis.norm();
       if (!(length > 1e-12 * direction_a.norm() * direction_b[j].norm())) continue;
