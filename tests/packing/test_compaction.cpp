@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -8,6 +9,10 @@
 
 #include <catch2/catch.hpp>
 
+#include "grainpack/analysis/contact_network.hpp"
+#include "grainpack/analysis/order_parameter.hpp"
+#include "grainpack/analysis/packing_statistics.hpp"
+#include "grainpack/analysis/world_structure.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/insertion.hpp"
 
@@ -66,6 +71,13 @@ TEST_CASE("Compaction: 1000 frictionless spheres jam at dense random packing", "
   CHECK(r.packing_fraction >= 0.63);
   CHECK(r.packing_fraction <= 0.65);
   CHECK(r.overlaps.max_relative <= 2.0 * options.overlap_limit);
+  // Not crystallised: the global bond order Q6 of the neighbour network (cutoff 1.2 d, near the
+  // first minimum of g(r)) is about 0.57 for FCC and below 0.1 for a random packing (Steinhardt,
+  // Nelson & Ronchetti 1983; Rintoul & Torquato 1996 find under 0.05 for random close packing).
+  const auto bonds = neighbor_pairs(scene.world, 1.2e-3);
+  const double q6 = bond_order_parameter(scene.world, bonds, 6);
+  INFO("Q6 " << q6 << " over " << bonds.size() << " bonds");
+  CHECK(q6 < 0.1);
 }
 
 TEST_CASE("Compaction: a target below jamming is reached exactly and relaxed", "[packing][compaction]") {
@@ -100,6 +112,23 @@ TEST_CASE("Compaction: spheres in a walled box jam, the walls move in", "[packin
   CHECK(r.packing_fraction < 0.65);
   CHECK(world.walls()[0].plane.offset == Approx(r.container.lower.x()).margin(1e-15));
   CHECK(r.container.extent().x() < 7e-3 * 0.85);
+
+  // The wall effect of the compacted packing (Desmond & Weeks 2009): zero at the wall, the
+  // first peak near one radius (0.5 mm), averaged over the six walls against the noise of 150
+  // spheres. Slabs of 0.05 mm to 1.5 mm from each wall, the lateral extent the whole box.
+  const Eigen::AlignedBox3d region(r.container.lower, r.container.upper);
+  std::vector<double> mean(30, 0.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const BoxFace face : {BoxFace::lower, BoxFace::upper}) {
+      const PackingProfile profile = packing_profile(world, region, axis, face, 0.05e-3, 30);
+      for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += profile.fraction[k] / 6.0;
+    }
+  }
+  const auto peak = static_cast<std::size_t>(std::max_element(mean.begin() + 2, mean.end()) - mean.begin());
+  INFO("profile: wall slab " << mean[0] << ", peak " << mean[peak] << " at " << (peak + 0.5) * 0.05 << " mm");
+  CHECK(mean[0] < 0.1);
+  CHECK(std::abs((peak + 0.5) * 0.05e-3 - 0.5e-3) <= 0.1e-3);
+  CHECK(mean[peak] > r.packing_fraction);
 }
 
 TEST_CASE("Compaction: the same seed gives the same packing, bit for bit", "[packing][compaction]") {
