@@ -12,6 +12,8 @@
 // - BM_PeerSceneS1: the DEM code comparison scene S1 (1000 spheres poured into
 //   a 12 x 12 x 40 mm box, 56,180 steps of 8.9 us), run once if GRAINPACK_PEER_S1 names its
 //   init_S1.xyz; writes the final x y z r to GRAINPACK_PEER_OUT when set (for analyze.py).
+//   Counters: time_per_particle_step (CPU time of the 56,180 steps / (N x steps)), the final
+//   contacts and candidate pairs, and the number of neighbour-list rebuilds.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -170,6 +172,8 @@ void BM_PeerSceneS1(benchmark::State& state) {
     state.PauseTiming();
     state.counters["final_kinetic_energy_J"] = world.kinetic_energy();
     state.counters["contacts"] = static_cast<double>(world.contact_count());
+    state.counters["candidate_pairs"] = static_cast<double>(world.candidate_pair_count());
+    state.counters["neighbor_rebuilds"] = static_cast<double>(world.neighbor_rebuilds());
     if (const char* out_path = std::getenv("GRAINPACK_PEER_OUT")) {
       if (std::FILE* out = std::fopen(out_path, "w")) {
         std::fprintf(out, "# x y z r (grainpack, scene S1 after %zu steps)\n", steps);

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/test_shapes.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/convex_polyhedron.hpp"
@@ -28,36 +29,9 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-/// A host code's own shape, unknown to grainpack: a capsule (segment of half-length h along the
-/// body z axis, swept by a ball of radius r). It only meets the Shape concept.
-struct Capsule {
-  double half_length;
-  double radius;
-
-  Vec3 support(const Vec3& d) const {
-    const double scale = d.cwiseAbs().maxCoeff();
-    if (!(scale > 0.0)) return Vec3::Zero();
-    const Vec3 u = d / scale;
-    return u * (radius / u.norm()) + Vec3(0.0, 0.0, u.z() >= 0.0 ? half_length : -half_length);
-  }
-  double volume() const {
-    return pi * radius * radius * 2.0 * half_length + 4.0 / 3.0 * pi * radius * radius * radius;
-  }
-  double surface_area() const {
-    return 2.0 * pi * radius * 2.0 * half_length + 4.0 * pi * radius * radius;
-  }
-  grainpack::Mat3 unit_density_inertia() const {
-    // Cylinder plus two hemispheres whose centres are at +-h (parallel axes).
-    const double r = radius, h = half_length;
-    const double cylinder = pi * r * r * 2.0 * h, ball = 4.0 / 3.0 * pi * r * r * r;
-    const double axial = cylinder * r * r / 2.0 + ball * 0.4 * r * r;
-    const double transverse = cylinder * (r * r / 4.0 + h * h / 3.0) +
-                              ball * (0.4 * r * r + h * h + 0.75 * h * r);
-    return Vec3(transverse, transverse, axial).asDiagonal();
-  }
-  double bounding_radius() const { return half_length + radius; }
-};
-static_assert(grainpack::Shape<Capsule>);
+// A host code's own shape, unknown to grainpack: the test capsule, which only meets the Shape
+// concept.
+using grainpack_test::Capsule;
 
 Material elastic_frictionless() {
   Material m;
@@ -564,4 +538,117 @@ TEST_CASE("World: 1000 poured frictional spheres settle to phi = 0.58-0.62", "[d
   INFO("phi_core = " << phi << ", z_top = " << z_top / d << " d");
   CHECK(phi >= 0.58);
   CHECK(phi <= 0.62);
+}
+
+TEST_CASE("Rigid body: an isotropic body turns by |L| dt / I about L", "[dem][world]") {
+  // The closed-form rotation (Eigen's angle-axis) against rotate_free's series branch (turns
+  // below 1e-2 rad) and its cos/sin branch, from 1e-9 rad to 0.5 rad per step.
+  grainpack::Rng rng(5);
+  for (int n = 0; n < 1000; ++n) {
+    const auto c = grainpack::random_unit_quaternion_wxyz(rng);
+    const Quat start(c[0], c[1], c[2], c[3]);
+    const Vec3 momentum = grainpack::random_unit_vector(rng) * std::pow(10.0, grainpack::uniform(rng, -9.0, -0.3));
+    Quat turned = start;
+    grainpack::rotate_free(turned, momentum, Vec3::Constant(0.5), 2.0);
+    const Quat expected = Quat(Eigen::AngleAxisd(momentum.norm(), momentum.normalized())) * start;
+    CHECK((turned.coeffs() - expected.coeffs()).cwiseAbs().maxCoeff() < 1e-15);
+  }
+}
+
+TEST_CASE("World: the sphere path gives the contacts of collide() and the contact law", "[dem][world]") {
+  // Random spheres of two materials and two sizes, moving and spinning, in a box: every contact
+  // the World reports is recomputed from the narrowphase (collide) and contact_force.
+  Material soft, stiff;
+  stiff.youngs_modulus = 4.0e7;
+  stiff.restitution = 0.8;
+  stiff.friction = 0.3;
+  stiff.density = 5000.0;
+  WorldDef def;
+  def.gravity = Vec3::Zero();
+  World<Sphere> world(def, {soft, stiff});
+  grainpack::Rng rng(3);
+  for (int i = 0; i < 64; ++i) {  // a jittered 4 x 4 x 4 lattice, pitch 1.1 mm: small overlaps
+    const Vec3 jitter = grainpack::random_unit_vector(rng) * 3e-5;
+    const Vec3 at = Vec3(i % 4, (i / 4) % 4, i / 16) * 1.1e-3 + jitter;
+    world.add(Sphere(i % 2 ? 4e-4 : 6e-4), Pose{at}, grainpack::random_unit_vector(rng) * 0.05,
+              grainpack::random_unit_vector(rng) * 100.0, static_cast<std::uint32_t>(i % 3 == 0));
+  }
+  world.step();  // the equal large spheres start 0.1 mm into each other
+  const double dt = world.time_step();
+  // The velocities the force evaluation saw were the half-step ones; step once and rebuild
+  // them from the recorded forces (v_half = v_end - F h / m).
+  const std::vector<grainpack::ContactRecord> before = world.contacts();
+  REQUIRE(!before.empty());
+  World<Sphere> copy = world;
+  copy.step();
+  const auto& set = copy.particles<Sphere>();
+  std::vector<Vec3> half_v(set.size()), half_w(set.size());
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    half_v[i] = set.velocity[i] - set.force[i] * (set.inverse_mass[i] * 0.5 * dt);
+    half_w[i] = (set.angular_momentum[i] - set.torque[i] * 0.5 * dt) * set.inverse_moments[i][0];
+  }
+  const std::vector<Material> materials{soft, stiff};
+  std::size_t checked = 0;
+  for (const auto& c : copy.contacts()) {
+    if (c.with_wall) continue;
+    const std::size_t i = c.first, j = c.second;  // one type: local index == id
+    const Pose pa{set.position[i]}, pb{set.position[j]};
+    const grainpack::Contact exact = grainpack::collide(set.shape[i], pa, set.shape[j], pb, def.narrowphase);
+    REQUIRE(exact.status == grainpack::ContactStatus::overlap);
+    // The World's normal is |delta|-normalised without rescaling: equal to rounding.
+    CHECK(c.overlap == Approx(exact.depth).epsilon(1e-12));
+    CHECK((c.normal - exact.normal).norm() < 1e-14);
+    CHECK((c.point - exact.point).norm() < 1e-15);
+    // The normal force does not depend on the tangential history: recompute it from the law.
+    const Vec3 arm_a = exact.point - pa.position, arm_b = exact.point - pb.position;
+    grainpack::ContactKinematics k;
+    k.overlap = exact.depth;
+    k.normal = exact.normal;
+    k.relative_velocity = half_v[j] + half_w[j].cross(arm_b) - half_v[i] - half_w[i].cross(arm_a);
+    k.relative_angular_velocity = half_w[j] - half_w[i];
+    k.effective_mass = 1.0 / (set.inverse_mass[i] + set.inverse_mass[j]);
+    const double ra = set.contact_radius[i], rb = set.contact_radius[j];
+    k.effective_radius = ra * rb / (ra + rb);
+    k.velocity_lag = 0.5 * dt;
+    const auto law = grainpack::HertzMindlin::from(
+        grainpack::combine(materials[set.material[i]], materials[set.material[j]]));
+    const double expected = grainpack::contact_force(k, law, Vec3::Zero(), dt).normal_force;
+    // Rounding of the rebuilt half-step velocities and of |F_t| leaking into n . F.
+    CHECK(c.normal.dot(c.force) == Approx(expected).epsilon(1e-9));
+    ++checked;
+  }
+  CHECK(checked > 10);
+}
+
+TEST_CASE("World: a material added mid-run leaves the trajectory unchanged", "[dem][world]") {
+  // The World caches per-pair law factors indexed by the material pair; adding a material
+  // renumbers that index, so the cache must follow.
+  const auto make = [](bool extra_first) {
+    Material grain, other;
+    other.youngs_modulus = 2.0e7;
+    other.friction = 0.2;
+    std::vector<Material> materials{grain, other};
+    if (extra_first) materials.push_back(Material{});
+    World<Sphere> world(WorldDef{}, materials);
+    world.add_walls(grainpack::box_walls(Vec3::Zero(), Vec3(5e-3, 5e-3, 20e-3)));
+    grainpack::Rng rng(9);
+    for (int i = 0; i < 45; ++i) {  // 5 layers of 3 x 3, pitch 1.2 mm, jittered sideways
+      const Vec3 jitter(grainpack::uniform(rng, -1e-4, 1e-4), grainpack::uniform(rng, -1e-4, 1e-4), 0.0);
+      const Vec3 at = Vec3(1.0 + i % 3, 1.0 + (i / 3) % 3, 0.5 + i / 9) * 1.2e-3 + jitter;
+      world.add(Sphere(5e-4), Pose{at}, Vec3::Zero(), Vec3::Zero(), static_cast<std::uint32_t>(i % 2));
+    }
+    return world;
+  };
+  auto late = make(false);
+  auto early = make(true);
+  late.step(1500);
+  early.step(1500);
+  late.add_material(Material{});
+  late.step(1500);
+  early.step(1500);
+  REQUIRE(late.contact_count() > 10);
+  for (std::size_t id = 0; id < late.size(); ++id) {
+    CHECK(late.pose(id).position == early.pose(id).position);
+    CHECK(late.velocity(id) == early.velocity(id));
+  }
 }

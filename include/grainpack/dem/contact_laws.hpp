@@ -192,28 +192,56 @@ inline ContactForce contact_force(const ContactKinematics& k, const LinearSpring
   return out;
 }
 
-/// Force of a Hertz-Mindlin contact; arguments as for the linear law.
-inline ContactForce contact_force(const ContactKinematics& k, const HertzMindlin& law,
-                                  const Vec3& history, double time_step) {
+namespace detail {
+
+/// The factors of the Hertz-Mindlin law that depend on the pair only, not on the overlap.
+struct HertzPairTerms {
+  double stiffness = 0.0;         ///< k_H = 4/3 E* sqrt(R*)
+  double damping_scale = 0.0;     ///< sqrt(5) zeta sqrt(m* k_H): the damping is this times delta^(1/4)
+  double tangential_scale = 0.0;  ///< 8 G* sqrt(R*): k_t is this times sqrt(delta)
+};
+
+inline HertzPairTerms hertz_pair_terms(const HertzMindlin& law, double effective_mass, double root_radius) {
+  HertzPairTerms t;
+  t.stiffness = 4.0 / 3.0 * law.effective_youngs_modulus * root_radius;
+  t.damping_scale = std::sqrt(5.0) * law.damping_ratio * std::sqrt(effective_mass * t.stiffness);
+  t.tangential_scale = 8.0 * law.effective_shear_modulus * root_radius;
+  return t;
+}
+
+/// The Hertz-Mindlin force with the pair factors `terms` (hertz_pair_terms of k.effective_mass
+/// and sqrt(k.effective_radius)) given, so that World computes them once per candidate pair
+/// instead of per contact per step; inlined, as World calls it per contact per step.
+[[gnu::flatten]] inline ContactForce hertz_mindlin_force(const ContactKinematics& k,
+                                                         const HertzMindlin& law,
+                                                         const HertzPairTerms& terms,
+                                                         const Vec3& history, double time_step) {
   ContactForce out;
   const double overlap = std::max(k.overlap, 0.0);
   const double root_overlap = std::sqrt(overlap);
-  const double hertz_stiffness = 4.0 / 3.0 * law.effective_youngs_modulus * std::sqrt(k.effective_radius);
-  const double alpha = std::sqrt(5.0) * law.damping_ratio;
-  const double damping = alpha * std::sqrt(k.effective_mass * hertz_stiffness) * std::sqrt(root_overlap);
-  const double elastic = hertz_stiffness * overlap * root_overlap;
-  double fn = elastic - damping * detail::damped_normal_speed(k, elastic, damping);
+  const double damping = terms.damping_scale * std::sqrt(root_overlap);
+  const double elastic = terms.stiffness * overlap * root_overlap;
+  double fn = elastic - damping * damped_normal_speed(k, elastic, damping);
   if (!law.allow_tension) fn = std::max(fn, 0.0);
   out.normal_force = fn;
   out.force = k.normal * fn;
-  out.elastic_energy = 0.4 * hertz_stiffness * overlap * overlap * root_overlap;
-  const double tangential_stiffness =
-      8.0 * law.effective_shear_modulus * std::sqrt(k.effective_radius) * root_overlap;
+  out.elastic_energy = 0.4 * terms.stiffness * overlap * overlap * root_overlap;
+  const double tangential_stiffness = terms.tangential_scale * root_overlap;
   const double tangential_damping = 2.0 * std::sqrt(5.0 / 6.0) * law.damping_ratio *
                                     std::sqrt(k.effective_mass * tangential_stiffness);
-  detail::tangential_and_rolling(k, fn, tangential_stiffness, tangential_damping, law.friction,
-                                 law.rolling_friction, history, time_step, out);
+  tangential_and_rolling(k, fn, tangential_stiffness, tangential_damping, law.friction,
+                         law.rolling_friction, history, time_step, out);
   return out;
+}
+
+}  // namespace detail
+
+/// Force of a Hertz-Mindlin contact; arguments as for the linear law.
+inline ContactForce contact_force(const ContactKinematics& k, const HertzMindlin& law,
+                                  const Vec3& history, double time_step) {
+  return detail::hertz_mindlin_force(
+      k, law, detail::hertz_pair_terms(law, k.effective_mass, std::sqrt(k.effective_radius)), history,
+      time_step);
 }
 
 /// Duration of a damped linear contact, pi / (omega_0 sqrt(1 - zeta^2)),

@@ -80,6 +80,30 @@ inline void rotate_about_principal_axis(int axis, double theta, Eigen::Quaternio
   orientation = orientation * turn;
 }
 
+/// rotate_free for an isotropic body (any frame principal): the turn by angle |L| dt / I about
+/// L, exactly. The series' divisions by constants are written as products with their
+/// reciprocals (a compiler may not do that by itself): World calls this for every sphere every
+/// step.
+inline void rotate_isotropic(Eigen::Quaterniond& orientation, const Vec3& angular_momentum,
+                             double inverse_moment, double time_step) {
+  const Vec3 turn = angular_momentum * (inverse_moment * time_step);
+  const double angle2 = turn.squaredNorm();
+  if (!(angle2 > 0.0)) return;
+  double ch, sh_over_angle;  // cos(angle/2) and sin(angle/2)/angle
+  if (angle2 < 1e-4) {       // Taylor series in the squared half angle, next terms < 1e-21
+    const double h2 = 0.25 * angle2;
+    ch = 1.0 - h2 * 0.5 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0) * (1.0 - h2 * (1.0 / 56.0))));
+    sh_over_angle = 0.5 * (1.0 - h2 * (1.0 / 6.0) * (1.0 - h2 * (1.0 / 20.0) * (1.0 - h2 * (1.0 / 42.0))));
+  } else {
+    const double angle = std::sqrt(angle2);
+    ch = std::cos(0.5 * angle);
+    sh_over_angle = std::sin(0.5 * angle) / angle;
+  }
+  const Vec3 axis = turn * sh_over_angle;
+  orientation = Eigen::Quaterniond(ch, axis.x(), axis.y(), axis.z()) * orientation;
+  renormalize(orientation);
+}
+
 }  // namespace detail
 
 /// True when the three moments agree to 1e-12: then omega = L / I in any frame.
@@ -94,21 +118,8 @@ inline bool is_isotropic(const Vec3& inverse_moments) {
 inline void rotate_free(Eigen::Quaterniond& orientation, const Vec3& angular_momentum,
                         const Vec3& inverse_moments, double time_step) {
   if (is_isotropic(inverse_moments)) {  // sphere-like: omega = L / I in any frame
-    const Vec3 turn = angular_momentum * (inverse_moments[0] * time_step);
-    const double angle2 = turn.squaredNorm();
-    if (!(angle2 > 0.0)) return;
-    double ch, sh_over_angle;  // cos(angle/2) and sin(angle/2)/angle
-    if (angle2 < 1e-4) {       // series in the squared half angle: no sqrt, no libm
-      const double h2 = 0.25 * angle2;
-      ch = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
-      sh_over_angle = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0)));
-    } else {
-      const double angle = std::sqrt(angle2);
-      ch = std::cos(0.5 * angle);
-      sh_over_angle = std::sin(0.5 * angle) / angle;
-    }
-    const Vec3 axis = turn * sh_over_angle;
-    orientation = Eigen::Quaterniond(ch, axis.x(), axis.y(), axis.z()) * orientation;
+    detail::rotate_isotropic(orientation, angular_momentum, inverse_moments[0], time_step);
+    return;
   } else {
     Vec3 momentum = orientation.conjugate() * angular_momentum;
     const double h = 0.5 * time_step;

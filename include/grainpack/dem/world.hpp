@@ -150,7 +150,26 @@ class World {
     detail::require_positive(where, "neighbor_skin", def_.neighbor_skin);
     detail::require_positive(where, "max_overlap", def_.max_overlap);
     detail::require_positive(where, "max_step_displacement", def_.max_step_displacement);
+    const auto law = static_cast<unsigned>(def_.contact_law);
+    if (law > static_cast<unsigned>(ContactLawKind::linear_spring_dashpot)) {
+      detail::throw_invalid(where, "contact_law", static_cast<double>(law), "hertz_mindlin or linear_spring_dashpot");
+    }
+    const NarrowphaseSettings& np = def_.narrowphase;
+    if (static_cast<unsigned>(np.method) > static_cast<unsigned>(NarrowphaseMethod::mpr)) {
+      detail::throw_invalid(where, "narrowphase.method", static_cast<double>(np.method), "automatic, gjk_epa or mpr");
+    }
+    detail::require_positive(where, "narrowphase.epa_tolerance", np.epa_tolerance);
+    detail::require_positive(where, "narrowphase.mpr_tolerance", np.mpr_tolerance);
+    detail::require_positive(where, "narrowphase.dist_tolerance", np.dist_tolerance);
+    if (np.gjk_max_iterations == 0) detail::throw_invalid(where, "narrowphase.gjk_max_iterations", 0.0, ">= 1");
+    if (np.max_support_calls < 2) {
+      detail::throw_invalid(where, "narrowphase.max_support_calls", static_cast<double>(np.max_support_calls), ">= 2");
+    }
     for (int a = 0; a < 3; ++a) {
+      if (def_.domain.periodic[a] && !(std::isfinite(def_.domain.lower[a]) && std::isfinite(def_.domain.upper[a]))) {
+        detail::throw_invalid(where, "periodic domain bound", def_.domain.periodic[a] ? def_.domain.lower[a] : 0.0,
+                              "finite lower and upper bounds on a periodic axis");
+      }
       if (def_.domain.periodic[a] && !(def_.domain.upper[a] > def_.domain.lower[a])) {
         detail::throw_invalid(where, "periodic domain length",
                               def_.domain.upper[a] - def_.domain.lower[a], "> 0");
@@ -167,6 +186,7 @@ class World {
     validate(material);
     materials_.push_back(material);
     tables_valid_ = false;
+    pair_constants_valid_ = false;
     return static_cast<std::uint32_t>(materials_.size() - 1);
   }
 
@@ -325,8 +345,12 @@ class World {
   Vec3 wall_force(std::size_t index) const { return wall_force_.at(index); }
   /// Moves a wall (e.g. to start or stop a piston).
   void set_wall_velocity(std::size_t index, const Vec3& velocity) {
+    if (index >= walls_.size()) {
+      detail::throw_invalid("World::set_wall_velocity", "wall index", static_cast<double>(index),
+                            "< " + std::to_string(walls_.size()));
+    }
     if (!velocity.allFinite()) detail::throw_invalid("World::set_wall_velocity", "must be finite");
-    walls_.at(index).velocity = velocity;
+    walls_[index].velocity = velocity;
     forces_valid_ = false;
   }
 
@@ -402,6 +426,13 @@ class World {
   std::size_t narrowphase_failures() const { return narrowphase_failures_; }
   /// Number of candidate-pair rebuilds since creation.
   std::size_t neighbor_rebuilds() const { return neighbor_rebuilds_; }
+  /// Number of candidate pairs (within the skin at the last rebuild) the narrowphase visits per
+  /// force evaluation: a cost measure beside contact_count().
+  std::size_t candidate_pair_count() const {
+    std::size_t count = 0;
+    for (const auto& list : pairs_) count += list.size();
+    return count;
+  }
 
   /// Overlaps of the last force evaluation relative to the particle size: overlap / the smaller
   /// volume-equivalent radius of the pair (the particle's own for a wall), as max_overlap.
@@ -495,7 +526,9 @@ class World {
   template <class Archive>
   void load_state(Archive& archive) {
     visit_state(*this, archive);
+    check_loaded_state(archive);
     tables_valid_ = false;  // pure functions of the materials, rebuilt at the next step
+    pair_constants_valid_ = false;  // and of the pair lists
   }
 
   /// The contacts of the last force evaluation.
@@ -566,18 +599,93 @@ class World {
     ar(self.wall_states_valid_), ar(self.needs_rebuild_), ar(self.forces_valid_);
   }
 
+  /// The loaded tables agree with each other, so that stepping never indexes out of range: a
+  /// damaged or forged file that passed the checksum fails here (archive.fail names the file).
+  template <class Archive>
+  void check_loaded_state(Archive& ar) const {
+    std::array<std::size_t, type_count> sizes{};
+    for_each_type([&](auto type) { sizes[type()] = std::get<type()>(sets_).size(); });
+    std::size_t total = 0;
+    for (const std::size_t n : sizes) total += n;
+    if (where_.size() != total) ar.fail("World state: the id table does not list every particle");
+    for (std::size_t id = 0; id < where_.size(); ++id) {
+      const Location at = where_[id];
+      bool consistent = false;
+      for_each_type([&](auto type) {
+        if (at.type == type() && at.index < sizes[type()]) {
+          consistent = std::get<type()>(sets_).id[at.index] == id;
+        }
+      });
+      if (!consistent) ar.fail("World state: particle id " + std::to_string(id) + " has an invalid location");
+    }
+    for (std::size_t ta = 0; ta < type_count; ++ta) {
+      for (std::size_t tb = 0; tb < type_count; ++tb) {
+        const auto& list = pairs_[ta * type_count + tb];
+        if (ta > tb && !list.empty()) ar.fail("World state: a pair list below the type diagonal is not empty");
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          if (list[k].a >= sizes[ta] || list[k].b >= sizes[tb]) ar.fail("World state: a pair index is out of range");
+          if (k > 0 && !(std::pair(list[k - 1].a, list[k - 1].b) < std::pair(list[k].a, list[k].b))) {
+            ar.fail("World state: a pair list is not sorted");
+          }
+        }
+      }
+      if (wall_states_valid_ && wall_states_[ta].size() != sizes[ta] * walls_.size()) {
+        ar.fail("World state: the wall contact table does not match the walls and particles");
+      }
+      if (!needs_rebuild_ && reference_[ta].size() != sizes[ta]) {
+        ar.fail("World state: the neighbour reference positions do not match the particles");
+      }
+    }
+    if (wall_force_.size() != walls_.size()) ar.fail("World state: the wall force table does not match the walls");
+    for (const Wall& w : walls_) {
+      if (w.material >= materials_.size()) ar.fail("World state: a wall's material is out of range");
+      if (!(w.plane.normal.allFinite() && std::abs(w.plane.normal.norm() - 1.0) < 1e-9 &&
+            std::isfinite(w.plane.offset) && w.velocity.allFinite())) {
+        ar.fail("World state: a wall is not a finite plane with a unit normal and a finite velocity");
+      }
+    }
+    if (!(time_step_ == 0.0 || (time_step_ > 0.0 && std::isfinite(time_step_))) || !std::isfinite(time_)) {
+      ar.fail("World state: the time step or the time is not finite");
+    }
+  }
+
   struct PairState {
     std::uint32_t a = 0, b = 0;  // local indices in the two types
     bool touching = false;
     double overlap = 0.0;
     Vec3 history = Vec3::Zero();
     Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
+    // Not touching means a zero history (every path that clears `touching` zeroes it), so the
+    // many slots that were apart already (most candidates, most particle-wall slots) are only read.
+    void separate() {
+      if (touching) {
+        touching = false;
+        history.setZero();
+      }
+    }
+  };
+  /// Per candidate pair, what the law needs that does not change while the pair exists (the
+  /// same expressions the law would evaluate per step). Scratch: rebuilt from the state.
+  struct PairConstants {
+    double effective_mass = 0.0;     // m* = 1 / (1/mA + 1/mB)
+    double effective_radius = 0.0;   // R* from the volume-equivalent radii
+    double effective_inertia = 0.0;  // I* from the smallest principal moments
+    detail::HertzPairTerms hertz{};
+    std::uint32_t law = 0;           // index into hertz_ / linear_
   };
   struct WallState {
     bool touching = false;
     double overlap = 0.0;
     Vec3 history = Vec3::Zero();
     Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
+    // Not touching means a zero history (every path that clears `touching` zeroes it), so the
+    // many slots that were apart already (most candidates, most particle-wall slots) are only read.
+    void separate() {
+      if (touching) {
+        touching = false;
+        history.setZero();
+      }
+    }
   };
   struct Location {
     std::uint32_t type, index;
@@ -702,6 +810,7 @@ class World {
       wall_states_valid_ = true;
     }
     if (needs_rebuild_) rebuild_neighbors();
+    if (!pair_constants_valid_) refresh_pair_constants();
     if (!forces_valid_) {
       for_each_type([&](auto type) {
         auto& set = std::get<type()>(sets_);
@@ -776,6 +885,30 @@ class World {
     needs_rebuild_ = false;
     contraction_since_rebuild_ = 1.0;
     ++neighbor_rebuilds_;
+    refresh_pair_constants();
+  }
+
+  void refresh_pair_constants() {
+    if (!tables_valid_) build_tables();
+    for_each_type_pair([&](auto ta, auto tb) {
+      const auto& a = std::get<ta()>(sets_);
+      const auto& b = std::get<tb()>(sets_);
+      const auto& list = pairs_[ta() * type_count + tb()];
+      auto& constants = pair_constants_[ta() * type_count + tb()];
+      constants.resize(list.size());
+      const std::size_t materials = materials_.size();
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::size_t i = list[k].a, j = list[k].b;
+        PairConstants& c = constants[k];
+        const double ra = a.contact_radius[i], rb = b.contact_radius[j];
+        c.effective_mass = 1.0 / (a.inverse_mass[i] + b.inverse_mass[j]);
+        c.effective_radius = ra * rb / (ra + rb);
+        c.effective_inertia = 1.0 / (a.inverse_moments[i].maxCoeff() + b.inverse_moments[j].maxCoeff());
+        c.law = static_cast<std::uint32_t>(a.material[i] * materials + b.material[j]);
+        c.hertz = detail::hertz_pair_terms(hertz_[c.law], c.effective_mass, std::sqrt(c.effective_radius));
+      }
+    });
+    pair_constants_valid_ = true;
   }
 
   // ---- integration ----------------------------------------------------------------------------
@@ -790,15 +923,16 @@ class World {
 
   /// First half kick, drift, and the check whether the candidate pairs are still valid.
   template <class Set>
-  void kick_and_drift(Set& set, double h, double dt) {
+  [[gnu::flatten]] void kick_and_drift(Set& set, double h, double dt) {
     const double skin = 0.5 * def_.neighbor_skin;
+    const bool periodic = any_periodic();
     auto& reference = reference_[type_of<Set>()];
     for (std::size_t i = 0; i < set.size(); ++i) {
       set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
       set.angular_momentum[i] += set.torque[i] * h;
       set.position[i] += set.velocity[i] * dt;
       if (is_isotropic(set.inverse_moments[i])) {  // any frame is principal: skip the change
-        rotate_free(set.orientation[i], set.angular_momentum[i], set.inverse_moments[i], dt);
+        detail::rotate_isotropic(set.orientation[i], set.angular_momentum[i], set.inverse_moments[i][0], dt);
         set.angular_velocity[i] = set.angular_momentum[i] * set.inverse_moments[i][0];
       } else {
         const Eigen::Quaterniond to_body = set.principal_to_body[i];
@@ -809,8 +943,13 @@ class World {
         set.angular_velocity[i] =
             angular_velocity_from_momentum(principal, set.angular_momentum[i], set.inverse_moments[i]);
       }
-      wrap(set.position[i]);
-      const Vec3 moved = nearest_image(reference[i], set.position[i]) - reference[i];
+      Vec3 moved;
+      if (periodic) {
+        wrap(set.position[i]);
+        moved = nearest_image(reference[i], set.position[i]) - reference[i];
+      } else {
+        moved = set.position[i] - reference[i];
+      }
       // The negated test also catches NaN: a non-finite particle forces a rebuild, and the
       // blow-up check of this step reports it.
       if (!(moved.squaredNorm() < skin * skin * set.bounding_radius[i] * set.bounding_radius[i])) {
@@ -820,7 +959,7 @@ class World {
   }
 
   template <class Set>
-  void final_kick(Set& set, double h, double dt, std::size_t this_step) {
+  [[gnu::flatten]] void final_kick(Set& set, double h, double dt, std::size_t this_step) {
     for (std::size_t i = 0; i < set.size(); ++i) {
       set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
       set.angular_momentum[i] += set.torque[i] * h;
@@ -833,18 +972,23 @@ class World {
       const bool finite = set.position[i].allFinite() && set.velocity[i].allFinite() &&
                           set.angular_momentum[i].allFinite() && set.orientation[i].coeffs().allFinite();
       if (!finite) blow_up(this_step, set.id[i], "has a non-finite position, orientation or velocity");
-      const double speed = set.velocity[i].norm();
-      if (!(speed * dt <= reach)) {
-        blow_up(this_step, set.id[i],
-                "runs away at " + detail::to_text(speed) + " m/s, " +
-                    detail::to_text(speed * dt / set.bounding_radius[i]) +
-                    " of its bounding radius per step (limit " +
-                    detail::to_text(def_.max_step_displacement) + ")");
+      // Squared, so that the square root is taken only for the message.
+      if (!(set.velocity[i].squaredNorm() * (dt * dt) <= reach * reach)) {
+        run_away(this_step, set.id[i], set.velocity[i].norm(), dt, set.bounding_radius[i]);
       }
     }
   }
 
-  [[noreturn]] void blow_up(std::size_t this_step, std::size_t id, const std::string& what) const {
+  [[noreturn, gnu::noinline, gnu::cold]] void run_away(std::size_t this_step, std::size_t id,
+                                                       double speed, double dt, double bounding) const {
+    blow_up(this_step, id,
+            "runs away at " + detail::to_text(speed) + " m/s, " + detail::to_text(speed * dt / bounding) +
+                " of its bounding radius per step (limit " +
+                detail::to_text(def_.max_step_displacement) + ")");
+  }
+
+  [[noreturn, gnu::noinline, gnu::cold]] void blow_up(std::size_t this_step, std::size_t id,
+                                                      const std::string& what) const {
     throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
                              ": particle " + std::to_string(id) + " " + what);
   }
@@ -862,9 +1006,21 @@ class World {
                          const Vec3& history) const {
     const std::size_t index = ma * materials_.size() + mb;
     if (def_.contact_law == ContactLawKind::hertz_mindlin) {
-      return contact_force(k, hertz_[index], history, time_step_);
+      const HertzMindlin& law = hertz_[index];
+      return detail::hertz_mindlin_force(
+          k, law, detail::hertz_pair_terms(law, k.effective_mass, std::sqrt(k.effective_radius)),
+          history, time_step_);
     }
     return contact_force(k, linear_[index], history, time_step_);
+  }
+
+  /// The law for a candidate pair from its cached constants; k.effective_* as in the constants.
+  ContactForce pair_law_force(const ContactKinematics& k, const PairConstants& constants,
+                              const Vec3& history) const {
+    if (def_.contact_law == ContactLawKind::hertz_mindlin) {
+      return detail::hertz_mindlin_force(k, hertz_[constants.law], constants.hertz, history, time_step_);
+    }
+    return contact_force(k, linear_[constants.law], history, time_step_);
   }
 
   void compute_forces(std::size_t this_step) {
@@ -896,35 +1052,138 @@ class World {
   }
   static double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+  bool any_periodic() const {
+    return def_.domain.periodic[0] || def_.domain.periodic[1] || def_.domain.periodic[2];
+  }
+
+  [[noreturn, gnu::noinline, gnu::cold]] void pair_overlap_blow_up(std::size_t this_step, std::size_t id_a,
+                                                                   std::size_t id_b, double relative) const {
+    throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
+                             ": particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
+                             " overlap by " + detail::to_text(relative) +
+                             " of the smaller equivalent radius (limit " +
+                             detail::to_text(def_.max_overlap) + ")");
+  }
+  [[noreturn, gnu::noinline, gnu::cold]] void wall_overlap_blow_up(std::size_t this_step, std::size_t id,
+                                                                   std::size_t wall, double relative) const {
+    throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
+                             ": particle " + std::to_string(id) + " overlaps wall " +
+                             std::to_string(wall) + " by " + detail::to_text(relative) +
+                             " of its equivalent radius (limit " + detail::to_text(def_.max_overlap) + ")");
+  }
+
+  /// Sphere-sphere pairs: the same contact and law as the general path below, written so that
+  /// it inlines: squared-distance rejection, no periodic image when no axis is periodic, and
+  /// the Hertz-Mindlin law with sqrt(R*) taken once (detail::hertz_mindlin_force).
   template <std::size_t TA, std::size_t TB>
-  void pair_forces(std::size_t this_step) {
+  [[gnu::flatten]] void sphere_pair_forces(std::size_t this_step) {
     auto& a = std::get<TA>(sets_);
     auto& b = std::get<TB>(sets_);
-    for (PairState& e : pairs_[TA * type_count + TB]) {
+    const bool periodic = any_periodic();
+    const double lag = 0.5 * time_step_;  // velocities are at the half step
+    double energy = elastic_energy_;  // locals: the force writes could alias the members
+    std::size_t touching = contact_count_;
+    auto& pair_list = pairs_[TA * type_count + TB];
+    const auto& constants_list = pair_constants_[TA * type_count + TB];
+    for (PairState& e : pair_list) {
+      const std::size_t i = e.a, j = e.b;
+      const Vec3& xa = a.position[i];
+      const Vec3 xb = periodic ? nearest_image(xa, b.position[j]) : b.position[j];
+      const double ra = a.shape[i].radius(), rb = b.shape[j].radius();
+      const double reach = ra + rb;
+      const Vec3 delta = xb - xa;
+      const double distance2 = delta.squaredNorm();
+      if (!(distance2 < reach * reach)) {
+        e.separate();
+        continue;
+      }
+      // detail::sphere_sphere, without its rescaling where |delta|^2 is a normal number (the
+      // rescaling guards against subnormal squares): one square root and one division.
+      Contact c;
+      if (distance2 > 1e-200) {
+        const double distance = std::sqrt(distance2);
+        c.status = ContactStatus::overlap;
+        c.depth = reach - distance;
+        c.normal = delta * (1.0 / distance);
+        c.point = 0.5 * (xa + xb + (ra - rb) * c.normal);
+      } else {
+        c = detail::sphere_sphere(ra, xa, rb, xb);
+      }
+      if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
+        e.separate();
+        continue;
+      }
+      const double ca = a.contact_radius[i], cb = b.contact_radius[j];
+      if (!(c.depth <= def_.max_overlap * std::min(ca, cb))) {
+        pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ca, cb));
+      }
+      const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
+      const Vec3& wa = a.angular_velocity[i];
+      const Vec3& wb = b.angular_velocity[j];
+      const PairConstants& constants = constants_list[&e - pair_list.data()];
+      ContactKinematics k;
+      k.overlap = c.depth;
+      k.normal = c.normal;
+      k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
+      k.relative_angular_velocity = wb - wa;
+      k.effective_mass = constants.effective_mass;
+      k.effective_radius = constants.effective_radius;
+      k.effective_inertia = constants.effective_inertia;
+      k.velocity_lag = lag;
+      const ContactForce f = pair_law_force(k, constants, e.history);
+      e.history = f.tangential_displacement;
+      e.touching = true;
+      e.overlap = c.depth;
+      e.point = c.point;
+      e.normal = c.normal;
+      e.force = f.force;
+      b.force[j] += f.force;
+      b.torque[j] += arm_b.cross(f.force) + f.rolling_torque;
+      a.force[i] -= f.force;
+      a.torque[i] -= arm_a.cross(f.force) + f.rolling_torque;
+      energy += f.elastic_energy;
+      ++touching;
+    }
+    elastic_energy_ = energy;
+    contact_count_ = touching;
+  }
+
+  template <std::size_t TA, std::size_t TB>
+  void pair_forces(std::size_t this_step) {
+    using SA = std::tuple_element_t<TA, std::tuple<Shapes...>>;
+    using SB = std::tuple_element_t<TB, std::tuple<Shapes...>>;
+    if constexpr (detail::is_sphere_v<SA> && detail::is_sphere_v<SB>) {
+      sphere_pair_forces<TA, TB>(this_step);
+    } else {
+      general_pair_forces<TA, TB>(this_step);
+    }
+  }
+
+  template <std::size_t TA, std::size_t TB>
+  void general_pair_forces(std::size_t this_step) {
+    auto& a = std::get<TA>(sets_);
+    auto& b = std::get<TB>(sets_);
+    auto& pair_list = pairs_[TA * type_count + TB];
+    const auto& constants_list = pair_constants_[TA * type_count + TB];
+    for (PairState& e : pair_list) {
       const std::size_t i = e.a, j = e.b;
       const Vec3& xa = a.position[i];
       const Vec3 xb = nearest_image(xa, b.position[j]);
       const double reach = a.bounding_radius[i] + b.bounding_radius[j];
       if (!((xb - xa).squaredNorm() < reach * reach)) {  // cheap exact rejection
-        e.touching = false;
-        e.history.setZero();
+        e.separate();
         continue;
       }
       const Contact c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j],
                                 Pose{xb, b.orientation[j]}, def_.narrowphase);
       if (c.status == ContactStatus::failed) ++narrowphase_failures_;
       if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
-        e.touching = false;
-        e.history.setZero();
+        e.separate();
         continue;
       }
       const double ra = a.contact_radius[i], rb = b.contact_radius[j];
       if (!(c.depth <= def_.max_overlap * std::min(ra, rb))) {
-        throw std::runtime_error(
-            "World::step: blow-up at step " + std::to_string(this_step) + ": particles " +
-            std::to_string(a.id[i]) + " and " + std::to_string(b.id[j]) + " overlap by " +
-            detail::to_text(c.depth / std::min(ra, rb)) +
-            " of the smaller equivalent radius (limit " + detail::to_text(def_.max_overlap) + ")");
+        pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ra, rb));
       }
       const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
       const Vec3& wa = a.angular_velocity[i];
@@ -934,11 +1193,12 @@ class World {
       k.normal = c.normal;
       k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
       k.relative_angular_velocity = wb - wa;
-      k.effective_mass = 1.0 / (a.inverse_mass[i] + b.inverse_mass[j]);
-      k.effective_radius = ra * rb / (ra + rb);
-      k.effective_inertia = 1.0 / (a.inverse_moments[i].maxCoeff() + b.inverse_moments[j].maxCoeff());
+      const PairConstants& constants = constants_list[&e - pair_list.data()];
+      k.effective_mass = constants.effective_mass;
+      k.effective_radius = constants.effective_radius;
+      k.effective_inertia = constants.effective_inertia;
       k.velocity_lag = 0.5 * time_step_;  // velocities are at the half step
-      const ContactForce f = law_force(k, a.material[i], b.material[j], e.history);
+      const ContactForce f = pair_law_force(k, constants, e.history);
       e.history = f.tangential_displacement;
       e.touching = true;
       e.overlap = c.depth;
@@ -955,34 +1215,28 @@ class World {
   }
 
   template <std::size_t T>
-  void wall_forces(std::size_t this_step) {
+  [[gnu::flatten]] void wall_forces(std::size_t this_step) {
     if (walls_.empty()) return;
     auto& set = std::get<T>(sets_);
     auto& states = wall_states_[T];
     const std::size_t walls = walls_.size();
+    double energy = elastic_energy_;  // locals: the force writes could alias the members
+    std::size_t touching = contact_count_;
     for (std::size_t i = 0; i < set.size(); ++i) {
       for (std::size_t w = 0; w < walls; ++w) {
         WallState& state = states[i * walls + w];
         const Wall& wall = walls_[w];
         if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
-          state.touching = false;
-          state.history.setZero();
+          state.separate();
           continue;
         }
         const Contact c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
         if (c.status != ContactStatus::overlap || !(c.depth > 0.0)) {
-          state.touching = false;
-          state.history.setZero();
+          state.separate();
           continue;
         }
         const double r = set.contact_radius[i];
-        if (!(c.depth <= def_.max_overlap * r)) {
-          throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
-                                   ": particle " + std::to_string(set.id[i]) + " overlaps wall " +
-                                   std::to_string(w) + " by " + detail::to_text(c.depth / r) +
-                                   " of its equivalent radius (limit " +
-                                   detail::to_text(def_.max_overlap) + ")");
-        }
+        if (!(c.depth <= def_.max_overlap * r)) wall_overlap_blow_up(this_step, set.id[i], w, c.depth / r);
         const Vec3 arm = c.point - set.position[i];
         ContactKinematics k;
         k.overlap = c.depth;
@@ -1003,10 +1257,12 @@ class World {
         wall_force_[w] += f.force;
         set.force[i] -= f.force;
         set.torque[i] -= arm.cross(f.force) + f.rolling_torque;
-        elastic_energy_ += f.elastic_energy;
-        ++contact_count_;
+        energy += f.elastic_energy;
+        ++touching;
       }
     }
+    elastic_energy_ = energy;
+    contact_count_ = touching;
   }
 
   WorldDef def_;
@@ -1019,6 +1275,8 @@ class World {
   // Contact state.
   std::array<std::vector<PairState>, type_count * type_count> pairs_;
   std::array<std::vector<PairState>, type_count * type_count> old_pairs_;
+  std::array<std::vector<PairConstants>, type_count * type_count> pair_constants_;  // parallel to pairs_
+  bool pair_constants_valid_ = false;
   std::array<std::vector<WallState>, type_count> wall_states_;
   std::size_t wall_state_walls_ = 0;
   std::array<std::vector<Vec3>, type_count> reference_;  // positions at the last rebuild

@@ -30,7 +30,8 @@ namespace grainpack {
 
 enum class CompactionStatus {
   running,         ///< not finished: call run() again
-  reached_target,  ///< the target packing fraction was reached and the packing relaxed
+  reached_target,  ///< the target was reached and the packing relaxed (settled, or overlaps
+                   ///< below resume_fraction x overlap_limit)
   jammed,          ///< the overlaps stopped relaxing: a dense random packing (no target, or above it)
   max_steps,       ///< CompactionOptions::max_steps ran out first
   stopped,         ///< the progress callback asked to stop
@@ -252,7 +253,10 @@ class Compaction {
         }
         break;
       case CompactionState::Phase::final_relax:
-        if (settled() || state_.phase_steps >= options_.max_relaxation_steps) {
+        // Below jamming the rattlers keep their speed (local damping acts on forces), so the
+        // kinetic test may never pass: overlaps relaxed to the resume level end it too.
+        if (settled() || overlap < options_.resume_fraction * options_.overlap_limit ||
+            state_.phase_steps >= options_.max_relaxation_steps) {
           finish(CompactionStatus::reached_target);
         }
         break;
