@@ -1,18 +1,54 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# One executable per test file, so each file builds and fails on its own.
-# tests/ mirrors include/grainpack/: tests/shapes/test_ellipsoid.cpp -> shapes_test_ellipsoid.
-file(GLOB_RECURSE grainpack_test_sources CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(source IN LISTS grainpack_test_sources)
-  file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR} ${source})
-  string(REGEX REPLACE "\\.cpp$" "" name ${relative})
-  string(REPLACE "/" "_" name ${name})
-  add_executable(${name} ${source})
+# One test executable per layer directory (tests/shapes/*.cpp -> shapes_tests, the robustness
+# tests in tests/test_*.cpp -> robustness_tests): one link per layer instead of one per file.
+# Each TEST_CASE is its own ctest case, named "<layer>: <test case>", so ctest -j still runs
+# them in parallel and a failure names the test. tests/ mirrors include/grainpack/.
+#
+# Catch2 and Eigen are parsed once per build into a precompiled header that every test
+# reuses (they are most of a small test's compile time).
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// precompiled header anchor\n")
+add_library(grainpack_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
+target_link_libraries(grainpack_test_pch PRIVATE grainpack::grainpack grainpack_dev_options Catch2::Catch2)
+target_include_directories(grainpack_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_precompile_headers(grainpack_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry>
+                          <algorithm> <cmath> <functional> <string> <vector>)
+
+file(GLOB grainpack_test_layers LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+set(grainpack_test_groups "")
+foreach(layer IN LISTS grainpack_test_layers)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${layer})
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
+    if(sources)
+      set(grainpack_test_sources_${layer} ${sources})
+      list(APPEND grainpack_test_groups ${layer})
+    endif()
+  endif()
+endforeach()
+file(GLOB grainpack_test_sources_robustness CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(APPEND grainpack_test_groups robustness)
+foreach(group IN LISTS grainpack_test_groups)
+  set(name ${group}_tests)
+  add_executable(${name} ${grainpack_test_sources_${group}})
   target_link_libraries(${name} PRIVATE grainpack::grainpack grainpack_dev_options Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " DISCOVERY_MODE PRE_TEST)
+  target_precompile_headers(${name} REUSE_FROM grainpack_test_pch)
+  catch_discover_tests(${name} TEST_PREFIX "${group}: " DISCOVERY_MODE PRE_TEST)
+  # One executable per file too, outside `all`, for working on one file:
+  # tests/shapes/test_ellipsoid.cpp -> `cmake --build build --target shapes_test_ellipsoid`.
+  foreach(source IN LISTS grainpack_test_sources_${group})
+    get_filename_component(stem ${source} NAME_WE)
+    set(single ${group}_${stem})
+    if(group STREQUAL "robustness")
+      set(single ${stem})
+    endif()
+    add_executable(${single} EXCLUDE_FROM_ALL ${source})
+    target_link_libraries(${single} PRIVATE grainpack::grainpack grainpack_dev_options Catch2::Catch2WithMain)
+    target_include_directories(${single} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_precompile_headers(${single} REUSE_FROM grainpack_test_pch)
+  endforeach()
 endforeach()
 
 # Packaging checks (header self-containment, install, consumer project); the sanitizer build
@@ -32,7 +68,7 @@ if(GRAINPACK_PACKAGE_TESTS)
   add_library(grainpack_header_check OBJECT ${header_check_sources})
   target_link_libraries(grainpack_header_check PRIVATE grainpack::grainpack grainpack_dev_options)
   add_test(NAME "headers: every public header compiles on its own"
-           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target grainpack_header_check)
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target grainpack_header_check --parallel 2)
 
   # The installed package works for a separate project that calls find_package(grainpack).
   set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer_install)
@@ -51,7 +87,16 @@ if(GRAINPACK_PACKAGE_TESTS)
 endif()
 
 # Each fuzz target's checked-in corpus (seeds plus regression inputs) replays as a unit test.
+# .ci/run turns this off in its sanitizer build: its fuzz stage replays the same corpora under
+# ASan and UBSan (clang) before fuzzing.
+option(GRAINPACK_FUZZ_REPLAY "Replay the fuzz corpora as unit tests" ON)
+# Writes the seed corpora of the file-reader fuzz targets (not built by default).
+add_executable(fuzz_write_seeds EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/write_seeds.cpp)
+target_link_libraries(fuzz_write_seeds PRIVATE grainpack::grainpack grainpack_dev_options)
 file(GLOB grainpack_fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+if(NOT GRAINPACK_FUZZ_REPLAY)
+  set(grainpack_fuzz_sources "")
+endif()
 foreach(source IN LISTS grainpack_fuzz_sources)
   get_filename_component(name ${source} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" stem ${name})

@@ -15,14 +15,32 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <sstream>
+
 #include "grainpack/analysis/mixture.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/analysis/sieve_size.hpp"
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/contact/plane.hpp"
+#include "grainpack/dem/contact_laws.hpp"
 #include "grainpack/dem/material.hpp"
+#include "grainpack/dem/rigid_body.hpp"
+#include "grainpack/dem/walls.hpp"
+#include "grainpack/dem/world.hpp"
+#include "grainpack/grading/achieved_grading.hpp"
 #include "grainpack/grading/size_distribution.hpp"
+#include "grainpack/io/checkpoint.hpp"
+#include "grainpack/io/csv.hpp"
+#include "grainpack/io/mesh_files.hpp"
+#include "grainpack/io/svg.hpp"
+#include "grainpack/io/vtk.hpp"
+#include "grainpack/packing/compaction.hpp"
+#include "grainpack/packing/container.hpp"
+#include "grainpack/packing/deposition.hpp"
+#include "grainpack/packing/insertion.hpp"
+#include "grainpack/packing/shape_set.hpp"
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/convex_polyhedron.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
@@ -83,6 +101,40 @@ struct NanInertiaBall {
 struct NanSupport {
   Vec3 support(const Vec3&) const { return Vec3::Constant(nan); }
 };
+
+// Small scenes for the packing, DEM and io rows.
+World<Sphere> sphere_world() { return World<Sphere>(); }
+World<Sphere> falling_world() { return World<Sphere>(WorldDef{.gravity = Vec3(0, 0, -9.81)}); }
+World<Sphere> weightless_world() { return World<Sphere>(WorldDef{.gravity = Vec3::Zero()}); }
+World<Sphere> one_sphere_world() {
+  World<Sphere> world;
+  world.add(Sphere(0.1), Pose{Vec3(0.5, 0.5, 0.5), Eigen::Quaterniond::Identity()});
+  return world;
+}
+std::vector<SampledParticle<Sphere>> two_small_spheres() {
+  return {{Sphere(0.05), 0, 0.1, Sphere(0.05).volume()}, {Sphere(0.05), 0, 0.1, Sphere(0.05).volume()}};
+}
+ShapeKind<Sphere> sphere_kind(double proportion) {
+  return {"ball", proportion, [](Rng&, double d) { return Sphere(0.5 * d); }};
+}
+PackedStructure<Sphere> one_sphere_structure() {
+  PackedStructure<Sphere> structure;
+  structure.add(Sphere(0.1), Pose{Vec3(0.5, 0.5, 0.5), Eigen::Quaterniond::Identity()});
+  return structure;
+}
+TriangleMesh bad_triangle_mesh() {
+  TriangleMesh mesh;
+  mesh.vertices = {Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY()};
+  mesh.triangles = {{0, 1, 3}};
+  return mesh;
+}
+SectionPlane mid_plane() { return SectionPlane{Vec3(0.5, 0.5, 0.5), Vec3::UnitZ()}; }
+Eigen::AlignedBox3d unit_box() { return Eigen::AlignedBox3d(Vec3::Zero(), Vec3::Ones()); }
+std::filesystem::path scratch_directory(const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() / ("grainpack_bad_input_" + name);
+  std::filesystem::remove_all(path);
+  return path;
+}
 
 ShapeMix<Sphere> two_spheres() { return ShapeMix<Sphere>({Sphere(1.0), Sphere(2.0)}, {0.5, 0.5}); }
 
@@ -208,6 +260,145 @@ const std::vector<Row>& rows() {
       {"validate(Material)", "poisson_ratio = 0.5", "Material: poisson_ratio = 0.5 is invalid; allowed: [0, 0.4999999]", [] { validate(Material{.poisson_ratio = 0.5}); }},
       {"validate(Material)", "restitution = 1.5", "Material: restitution = 1.5 is invalid; allowed: [0, 1]", [] { validate(Material{.restitution = 1.5}); }},
       {"validate(Material)", "friction = -0.1", "Material: friction = -0.1 is invalid; allowed: finite and >= 0", [] { validate(Material{.friction = -0.1}); }},
+      // packing/container.hpp
+      {"validate(Container)", "lower == upper along x", "Container: container upper - lower along axis 0 = 0 is invalid; allowed: finite and > 0", [] { validate(Container{Vec3::Zero(), Vec3(0, 1, 1)}); }},
+      {"validate(Container)", "upper.y = NaN", "Container: container upper - lower along axis 1 = nan is invalid; allowed: finite and > 0", [] { validate(Container{Vec3::Zero(), Vec3(1, nan, 1)}); }},
+      {"validate(Container)", "lower.z = -inf", "Container: container upper - lower along axis 2 = inf is invalid; allowed: finite and > 0", [] { validate(Container{Vec3(0, 0, -inf), Vec3::Ones()}); }},
+      {"validate(Container)", "open_top with periodic z", "Container: open_top with a periodic z axis; allowed: one or the other", [] { validate(Container{.periodic = {false, false, true}, .open_top = true}); }},
+      {"periodic_domain", "upper.x < lower.x", "periodic_domain: container upper - lower along axis 0 = -1 is invalid", [] { periodic_domain(Container{Vec3::Zero(), Vec3(-1, 1, 1)}); }},
+      {"with_container", "upper.z = lower.z", "periodic_domain: container upper - lower along axis 2 = 0 is invalid", [] { with_container(WorldDef{}, Container{Vec3::Zero(), Vec3(1, 1, 0)}); }},
+      {"container_walls", "upper.y < lower.y", "container_walls: container upper - lower along axis 1 = -2 is invalid", [] { container_walls(Container{Vec3::Zero(), Vec3(1, -2, 1)}); }},
+      {"slab_packing_fraction", "hi < lo", "slab_packing_fraction: hi - lo = -0.5 is invalid; allowed: > 0", [] { slab_packing_fraction(sphere_world(), Container{}, 0.5, 0.0); }},
+      {"slab_packing_fraction", "container of zero height", "slab_packing_fraction: container upper - lower along axis 2 = 0 is invalid", [] { slab_packing_fraction(sphere_world(), Container{Vec3::Zero(), Vec3(1, 1, 0)}, 0.0, 1.0); }},
+      {"slab_packing_fraction", "lo = NaN", "slab_packing_fraction: lo = nan is invalid; allowed: finite", [] { slab_packing_fraction(sphere_world(), Container{}, nan, 1.0); }},
+      {"container_packing_fraction", "upper.x = lower.x", "container_packing_fraction: container upper - lower along axis 0 = 0 is invalid", [] { container_packing_fraction(sphere_world(), Container{Vec3::Zero(), Vec3(0, 1, 1)}); }},
+      // packing/shape_set.hpp
+      {"ShapeSet", "no kinds", "ShapeSet: kinds is empty; allowed: >= 1 kind", [] { ShapeSet<Sphere>({}, SizeMeasure::volume_equivalent_diameter); }},
+      {"ShapeSet", "proportions sum to 0.9", "ShapeSet: sum of proportions = 0.9 is invalid; allowed: 1 within 1e-9", [] { ShapeSet<Sphere>({sphere_kind(0.4), sphere_kind(0.5)}, SizeMeasure::volume_equivalent_diameter); }},
+      {"ShapeSet", "proportion = -0.5", "ShapeSet: proportion of kind 1 (ball) = -0.5 is invalid; allowed: finite and >= 0", [] { ShapeSet<Sphere>({sphere_kind(1.5), sphere_kind(-0.5)}, SizeMeasure::volume_equivalent_diameter); }},
+      {"ShapeSet", "proportion = NaN", "ShapeSet: proportion of kind 0 (ball) = nan is invalid; allowed: finite and >= 0", [] { ShapeSet<Sphere>({sphere_kind(nan)}, SizeMeasure::volume_equivalent_diameter); }},
+      {"ShapeSet", "kind without make", "ShapeSet: kind 0 has no make function", [] { ShapeSet<Sphere>({ShapeKind<Sphere>{"empty", 1.0, {}}}, SizeMeasure::volume_equivalent_diameter); }},
+      {"ShapeSet::from_shapes", "2 shapes, 1 proportion", "ShapeSet::from_shapes: proportions.size() = 1 differs from shapes.size() = 2; allowed: equal sizes", [] { ShapeSet<Sphere>::from_shapes({Sphere(1.0), Sphere(2.0)}, {1.0}, SizeMeasure::sieve_size); }},
+      {"ShapeSet::from_shapes", "1 name for 2 shapes", "ShapeSet::from_shapes: names must be empty or one per shape", [] { ShapeSet<Sphere>::from_shapes({Sphere(1.0), Sphere(2.0)}, {0.5, 0.5}, SizeMeasure::sieve_size, {"a"}); }},
+      {"ShapeSet::from_shapes", "proportions 0.7 + 0.7", "ShapeSet: sum of proportions = 1.4 is invalid; allowed: 1 within 1e-9", [] { ShapeSet<Sphere>::from_shapes({Sphere(1.0), Sphere(2.0)}, {0.7, 0.7}, SizeMeasure::sieve_size); }},
+      {"scaled_shape", "factor = 0", "scaled_shape: factor = 0 is invalid; allowed: finite and > 0", [] { scaled_shape(Sphere(1.0), 0.0); }},
+      {"scaled_shape", "factor = inf", "scaled_shape: factor = inf is invalid; allowed: finite and > 0", [] { scaled_shape(Ellipsoid(1.0, 0.5, 0.2), inf); }},
+      {"gravel_ellipsoid_set", "elongation_min = 0", "gravel_ellipsoid_set: spec.elongation_min = 0 is invalid; allowed: (0, 1]", [] { gravel_ellipsoid_set({.elongation_min = 0.0}); }},
+      {"gravel_ellipsoid_set", "elongation_max < min", "gravel_ellipsoid_set: spec.elongation_max = 0.2 is invalid; allowed: [0.3, 1]", [] { gravel_ellipsoid_set({.elongation_min = 0.3, .elongation_max = 0.2}); }},
+      {"gravel_ellipsoid_set", "flatness_max = 1.5", "gravel_ellipsoid_set: spec.flatness_max = 1.5 is invalid; allowed: [0.4, 1]", [] { gravel_ellipsoid_set({.flatness_max = 1.5}); }},
+      {"cement_octahedron_set", "variation = 1", "cement_octahedron_set: spec.variation = 1 is invalid; allowed: [0, 1)", [] { cement_octahedron_set({.variation = 1.0}); }},
+      {"sample_particles", "count = 0", "sample_particles: count = 0 is invalid; allowed: >= 1", [] { Rng rng(1); sample_particles(sphere_set(), uniform_by_volume(1.0, 2.0), 0, rng); }},
+      {"sample_particles_to_volume", "solid_volume = 0", "sample_particles_to_volume: solid_volume = 0 is invalid; allowed: finite and > 0", [] { Rng rng(1); sample_particles_to_volume(sphere_set(), uniform_by_volume(1.0, 2.0), 0.0, rng); }},
+      {"sample_particles_to_volume", "solid_volume = NaN", "sample_particles_to_volume: solid_volume = nan is invalid; allowed: finite and > 0", [] { Rng rng(1); sample_particles_to_volume(sphere_set(), uniform_by_volume(1.0, 2.0), nan, rng); }},
+      {"sample_particles_to_volume", "1e12 particles", "sample_particles_to_volume: solid_volume = 1e+09 is invalid", [] { Rng rng(1); sample_particles_to_volume(sphere_set(), uniform_by_volume(1e-3, 2e-3), 1e9, rng); }},
+      // packing/insertion.hpp
+      {"insert_random", "max_attempts_per_particle = 0", "insert_random: max_attempts_per_particle = 0 is invalid; allowed: >= 1", [] { auto w = sphere_world(); Rng rng(1); insert_random(w, Container{}, two_small_spheres(), rng, {.max_attempts_per_particle = 0}); }},
+      {"insert_random", "progress.interval_steps = 0", "insert_random: progress.interval_steps = 0 is invalid; allowed: >= 1", [] { auto w = sphere_world(); Rng rng(1); insert_random(w, Container{}, two_small_spheres(), rng, {.progress = {.callback = {}, .interval_steps = 0}}); }},
+      {"insert_random", "region of zero width", "insert_random: container upper - lower along axis 0 = 0 is invalid", [] { auto w = sphere_world(); Rng rng(1); insert_random(w, Container{Vec3::Zero(), Vec3(0, 1, 1)}, two_small_spheres(), rng); }},
+      {"insert_random", "periodic region, World not periodic", "insert_random: region axis 0 must be periodic exactly when the World's is", [] { auto w = sphere_world(); Rng rng(1); insert_random(w, Container{.periodic = {true, false, false}}, two_small_spheres(), rng); }},
+      {"insert_random", "period shorter than 4 radii", "insert_random: periodic length along axis 0 = 1 is invalid; allowed: > 4 (1 + neighbor_skin) x the largest bounding radius", [] { const Container c{.periodic = {true, false, false}}; World<Sphere> w(with_container(WorldDef{}, c)); Rng rng(1); insert_random(w, c, std::vector<SampledParticle<Sphere>>{{Sphere(0.3), 0, 0.6, 0.1}}, rng); }},
+      {"insert_random", "material 3 of 1", "World::add: material = 3 is invalid; allowed: < 1 (the material count)", [] { auto w = sphere_world(); Rng rng(1); insert_random(w, Container{}, two_small_spheres(), rng, {.material = 3}); }},
+      // packing/deposition.hpp
+      {"deposit", "insertion_fraction = 0.5", "deposit: insertion_fraction = 0.5 is invalid; allowed: (0, 0.35]", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng, {.insertion_fraction = 0.5}); }},
+      {"deposit", "insertion_fraction = 0", "deposit: insertion_fraction = 0 is invalid; allowed: (0, 0.35]", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng, {.insertion_fraction = 0.0}); }},
+      {"deposit", "kinetic_energy_ratio = 0", "deposit: kinetic_energy_ratio = 0 is invalid; allowed: finite and > 0", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng, {.kinetic_energy_ratio = 0.0}); }},
+      {"deposit", "check_interval = 0", "deposit: check_interval = 0 is invalid; allowed: >= 1", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng, {.check_interval = 0}); }},
+      {"deposit", "core_margin = -1", "deposit: core_margin = -1 is invalid; allowed: finite and >= 0", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng, {.core_margin = -1.0}); }},
+      {"deposit", "gravity.z = 0", "deposit: gravity.z = 0 is invalid; allowed: < 0 (the floor is at lower z)", [] { auto w = weightless_world(); Rng rng(1); deposit(w, Container{}, two_small_spheres(), rng); }},
+      {"deposit", "container of zero depth", "deposit: container upper - lower along axis 1 = 0 is invalid", [] { auto w = falling_world(); Rng rng(1); deposit(w, Container{Vec3::Zero(), Vec3(1, 0, 1)}, two_small_spheres(), rng); }},
+      {"Settling", "fall_height = -1", "deposit: fall_height = -1 is invalid; allowed: finite and >= 0", [] { auto w = falling_world(); Settling<Sphere> s(w, DepositionOptions{}, -1.0); }},
+      {"Settling", "gravity.z = 0", "deposit: gravity.z = 0 is invalid; allowed: < 0", [] { auto w = weightless_world(); Settling<Sphere> s(w, DepositionOptions{}, 1.0); }},
+      // packing/compaction.hpp
+      {"Compaction", "target_packing_fraction = 1", "Compaction: target_packing_fraction = 1 is invalid; allowed: 0 (until jammed) or in (0, 1)", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.target_packing_fraction = 1.0}); }},
+      {"Compaction", "target_packing_fraction = -0.1", "Compaction: target_packing_fraction = -0.1 is invalid", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.target_packing_fraction = -0.1}); }},
+      {"Compaction", "strain_per_step = 0.02", "Compaction: strain_per_step = 0.02 is invalid; allowed: (0, 0.01]", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.strain_per_step = 0.02}); }},
+      {"Compaction", "strain_per_step = 0", "Compaction: strain_per_step = 0 is invalid; allowed: (0, 0.01]", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.strain_per_step = 0.0}); }},
+      {"Compaction", "overlap_limit above max_overlap", "Compaction: overlap_limit = 0.5 is invalid; allowed: (0, WorldDef::max_overlap = ", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.overlap_limit = 0.5}); }},
+      {"Compaction", "resume_fraction = 1", "Compaction: resume_fraction = 1 is invalid; allowed: (0, 1)", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.resume_fraction = 1.0}); }},
+      {"Compaction", "kinetic_energy_ratio = NaN", "Compaction: kinetic_energy_ratio = nan is invalid; allowed: finite and > 0", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.kinetic_energy_ratio = nan}); }},
+      {"Compaction", "max_relaxation_steps = 0", "Compaction: max_relaxation_steps = 0 is invalid; allowed: >= 1", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.max_relaxation_steps = 0}); }},
+      {"Compaction", "check_interval = 0", "Compaction: check_interval = 0 is invalid; allowed: >= 1", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{}, {.check_interval = 0}); }},
+      {"Compaction", "empty World", "Compaction: the World has no particles", [] { auto w = sphere_world(); Compaction<Sphere> c(w, Container{}, {}); }},
+      {"Compaction", "container periodic, World not", "Compaction: the World's periodic axes differ from the container's (axis 0", [] { auto w = one_sphere_world(); Compaction<Sphere> c(w, Container{.periodic = {true, false, false}}, {}); }},
+      {"compact", "strain_per_step = -1e-5", "strain_per_step = -1e-05 is invalid; allowed: (0, 0.01]", [] { auto w = one_sphere_world(); compact(w, Container{}, {.strain_per_step = -1e-5}); }},
+      // dem/world.hpp: WorldDef and materials
+      {"World(WorldDef)", "gravity.x = NaN", "WorldDef: gravity.x = nan is invalid; allowed: finite", [] { World<Sphere>(WorldDef{.gravity = Vec3(nan, 0, 0)}); }},
+      {"World(WorldDef)", "gravity.z = -inf", "WorldDef: gravity.z = -inf is invalid; allowed: finite", [] { World<Sphere>(WorldDef{.gravity = Vec3(0, 0, -inf)}); }},
+      {"World(WorldDef)", "time_step = -1e-6", "WorldDef: time_step = -1e-06 is invalid; allowed: finite and >= 0", [] { World<Sphere>(WorldDef{.time_step = -1e-6}); }},
+      {"World(WorldDef)", "time_step = inf", "WorldDef: time_step = inf is invalid; allowed: finite and >= 0", [] { World<Sphere>(WorldDef{.time_step = inf}); }},
+      {"World(WorldDef)", "time_step = NaN", "WorldDef: time_step = nan is invalid; allowed: finite and >= 0", [] { World<Sphere>(WorldDef{.time_step = nan}); }},
+      {"World(WorldDef)", "linear_normal_stiffness = 0", "WorldDef: linear_normal_stiffness = 0 is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.linear_normal_stiffness = 0.0}); }},
+      {"World(WorldDef)", "linear_tangential_stiffness_ratio = -1", "WorldDef: linear_tangential_stiffness_ratio = -1 is invalid; allowed: finite and >= 0", [] { World<Sphere>(WorldDef{.linear_tangential_stiffness_ratio = -1.0}); }},
+      {"World(WorldDef)", "local_damping = 1", "WorldDef: local_damping = 1 is invalid; allowed: [0, 0.999]", [] { World<Sphere>(WorldDef{.local_damping = 1.0}); }},
+      {"World(WorldDef)", "contact_law = 7", "WorldDef: contact_law = 7 is invalid; allowed: hertz_mindlin or linear_spring_dashpot", [] { World<Sphere>(WorldDef{.contact_law = static_cast<ContactLawKind>(7)}); }},
+      {"World(WorldDef)", "narrowphase.epa_tolerance = 0", "WorldDef: narrowphase.epa_tolerance = 0 is invalid", [] { World<Sphere>(WorldDef{.narrowphase = {.epa_tolerance = 0.0}}); }},
+      {"World(WorldDef)", "narrowphase.method = 9", "WorldDef: narrowphase.method = 9 is invalid; allowed: automatic, gjk_epa or mpr", [] { World<Sphere>(WorldDef{.narrowphase = {.method = static_cast<NarrowphaseMethod>(9)}}); }},
+      {"World(WorldDef)", "periodic upper = inf", "WorldDef: periodic domain bound", [] { WorldDef d; d.domain.periodic[0] = true; d.domain.upper.x() = inf; World<Sphere>{d}; }},
+      {"World(WorldDef)", "neighbor_skin = 0", "WorldDef: neighbor_skin = 0 is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.neighbor_skin = 0.0}); }},
+      {"World(WorldDef)", "max_overlap = -0.1", "WorldDef: max_overlap = -0.1 is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.max_overlap = -0.1}); }},
+      {"World(WorldDef)", "max_step_displacement = NaN", "WorldDef: max_step_displacement = nan is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.max_step_displacement = nan}); }},
+      {"World(WorldDef)", "periodic x of length 0", "WorldDef: periodic domain length = 0 is invalid; allowed: > 0", [] { World<Sphere>(WorldDef{.domain = {Vec3::Zero(), Vec3(0, 1, 1), {true, false, false}}}); }},
+      {"World(WorldDef)", "no materials", "World: needs at least one material", [] { World<Sphere>(WorldDef{}, std::vector<Material>{}); }},
+      {"World(WorldDef)", "material poisson_ratio = 0.5", "Material: poisson_ratio = 0.5 is invalid; allowed: [0, 0.4999999]", [] { World<Sphere>(WorldDef{}, {Material{.poisson_ratio = 0.5}}); }},
+      {"World::add_material", "density = NaN", "Material: density = nan is invalid; allowed: finite and > 0", [] { World<Sphere> w; w.add_material(Material{.density = nan}); }},
+      {"World::add_material", "rolling_friction = -1", "Material: rolling_friction = -1 is invalid; allowed: finite and >= 0", [] { World<Sphere> w; w.add_material(Material{.rolling_friction = -1.0}); }},
+      // dem/world.hpp: particles, walls, state
+      {"World::set_wall_velocity", "wall 6 of 6", "World::set_wall_velocity: wall index = 6 is invalid; allowed: < 6", [] { auto w = one_sphere_world(); w.add_walls(container_walls(Container{})); w.set_wall_velocity(6, Vec3::Zero()); }},
+      {"World::add", "material 1 of 1", "World::add: material = 1 is invalid; allowed: < 1 (the material count)", [] { World<Sphere> w; w.add(Sphere(1.0), Pose{}, Vec3::Zero(), Vec3::Zero(), 1); }},
+      {"World::add", "position with NaN", "World::add: pose must be finite with a non-zero quaternion", [] { World<Sphere> w; w.add(Sphere(1.0), Pose{Vec3(nan, 0, 0), Eigen::Quaterniond::Identity()}); }},
+      {"World::add", "zero quaternion", "World::add: pose must be finite with a non-zero quaternion", [] { World<Sphere> w; w.add(Sphere(1.0), Pose{Vec3::Zero(), Eigen::Quaterniond(0, 0, 0, 0)}); }},
+      {"World::add", "velocity = inf", "World::add: velocity and angular_velocity must be finite", [] { World<Sphere> w; w.add(Sphere(1.0), Pose{}, Vec3(inf, 0, 0)); }},
+      {"World::add", "host shape with NaN inertia", "principal_frame", [] { World<NanInertiaBall> w; w.add(NanInertiaBall{}, Pose{}); }},
+      {"World::add_wall", "material 2 of 1", "add_wall: material = 2 is invalid; allowed: < 1 (the material count)", [] { World<Sphere> w; w.add_wall(Wall{Plane::through(Vec3::Zero(), Vec3::UnitZ()), Vec3::Zero(), 2}); }},
+      {"World::add_wall", "velocity = NaN", "World::add_wall: velocity must be finite", [] { World<Sphere> w; w.add_wall(Wall{Plane::through(Vec3::Zero(), Vec3::UnitZ()), Vec3(0, nan, 0)}); }},
+      {"World::add_wall", "normal = 0", "Plane::through: normal = (0, 0, 0) is invalid; allowed: finite and non-zero", [] { World<Sphere> w; Wall wall; wall.plane.normal = Vec3::Zero(); w.add_wall(wall); }},
+      {"World::set_velocity", "velocity = NaN", "World::set_velocity: velocity must be finite", [] { auto w = one_sphere_world(); w.set_velocity(0, Vec3(nan, 0, 0)); }},
+      {"World::set_velocity", "id 1 of 1", "World: particle id = 1 is invalid; allowed: < 1", [] { auto w = one_sphere_world(); w.set_velocity(1, Vec3::Zero()); }},
+      {"World::set_angular_velocity", "angular velocity = inf", "World::set_angular_velocity", [] { auto w = one_sphere_world(); w.set_angular_velocity(0, Vec3(0, 0, inf)); }},
+      {"World::set_pose", "id 7 of 1", "World: particle id = 7 is invalid; allowed: < 1", [] { auto w = one_sphere_world(); w.set_pose(7, Pose{}); }},
+      {"World::set_pose", "zero quaternion", "World::set_pose", [] { auto w = one_sphere_world(); w.set_pose(0, Pose{Vec3::Zero(), Eigen::Quaterniond(0, 0, 0, 0)}); }},
+      {"World::pose", "id 3 of 1", "World: particle id = 3 is invalid; allowed: < 1", [] { one_sphere_world().pose(3); }},
+      {"World::set_wall_velocity", "velocity = NaN", "World::set_wall_velocity: must be finite", [] { auto w = one_sphere_world(); w.add_walls(container_walls(Container{})); w.set_wall_velocity(0, Vec3(nan, 0, 0)); }},
+      {"World::deform", "scale.y = 0", "World::deform: scale = 0 is invalid; allowed: finite and > 0", [] { auto w = one_sphere_world(); w.deform(Vec3::Zero(), Vec3(1, 0, 1)); }},
+      {"World::deform", "centre with NaN", "World::deform: centre must be finite", [] { auto w = one_sphere_world(); w.deform(Vec3(nan, 0, 0), Vec3::Ones()); }},
+      {"World::deform", "periodic length below 4 radii", "World::deform: periodic length after the deformation = ", [] { const Container c{Vec3::Zero(), Vec3(10, 10, 10), {true, false, false}}; World<Sphere> w(with_container(WorldDef{}, c)); w.add(Sphere(1.0), Pose{Vec3(5, 5, 5), Eigen::Quaterniond::Identity()}); w.deform(Vec3::Zero(), Vec3(0.4, 1, 1)); }},
+      {"box_walls", "upper.x = lower.x", "box_walls: upper - lower = 0 is invalid; allowed: finite and > 0", [] { box_walls(Vec3::Zero(), Vec3(0, 1, 1)); }},
+      {"box_walls", "upper.z = inf", "box_walls: upper - lower = inf is invalid; allowed: finite and > 0", [] { box_walls(Vec3::Zero(), Vec3(1, 1, inf)); }},
+      // dem/contact_laws.hpp, dem/material.hpp, dem/rigid_body.hpp
+      {"restitution_damping_ratio", "restitution = 1.5", "restitution_damping_ratio: restitution = 1.5 is invalid; allowed: [0, 1]", [] { restitution_damping_ratio(1.5); }},
+      {"restitution_damping_ratio", "restitution = NaN", "restitution_damping_ratio: restitution = nan is invalid; allowed: [0, 1]", [] { restitution_damping_ratio(nan); }},
+      {"combine(Material, Material)", "both rigid", "combine(Material, Material): both youngs_modulus infinite", [] { combine(Material{.youngs_modulus = inf}, Material{.youngs_modulus = inf}); }},
+      {"principal_frame", "zero inertia", "principal_frame: principal moment of inertia = 0 is invalid; allowed: finite and > 0", [] { principal_frame(Mat3::Zero()); }},
+      // io/: option checks (file errors are in the next table)
+      {"write_particle_csv", "length_scale = 0", "CsvOptions: length_scale = 0 is invalid; allowed: finite and > 0", [] { std::ostringstream out; write_particle_csv(out, one_sphere_structure(), {.length_scale = 0.0}); }},
+      {"write_particle_csv", "length_unit with a comma", "CsvOptions: length_unit 'm,m' contains one of , ; [ ] or a line break", [] { std::ostringstream out; write_particle_csv(out, one_sphere_structure(), {.length_unit = "m,m"}); }},
+      {"write_obj", "triangle index 3 of 3 vertices", "write_obj", [] { write_obj(std::filesystem::temp_directory_path() / "grainpack_bad_input.obj", bad_triangle_mesh()); }},
+      {"write_stl", "triangle index 3 of 3 vertices", "write_stl", [] { write_stl(std::filesystem::temp_directory_path() / "grainpack_bad_input.stl", bad_triangle_mesh()); }},
+      {"write_vtp", "mesh.relative_element_size = 0", "relative_element_size = 0 is invalid", [] { write_vtp(std::filesystem::temp_directory_path() / "grainpack_bad_input.vtp", one_sphere_structure(), {.mesh = {.relative_element_size = 0.0}}); }},
+      {"VtkSeries", "base_name with a slash", "VtkSeries: base_name 'a/b' must be a non-empty file name", [] { VtkSeries<Sphere>(std::filesystem::temp_directory_path(), "a/b"); }},
+      {"VtkSeries", "empty base_name", "VtkSeries: base_name '' must be a non-empty file name", [] { VtkSeries<Sphere>(std::filesystem::temp_directory_path(), ""); }},
+      {"VtkSeries::write", "time = NaN", "VtkSeries::write: time = nan is invalid; allowed: finite", [] { VtkSeries<Sphere> s(scratch_directory("vtk_nan"), "f"); s.write(one_sphere_structure(), nan); }},
+      {"VtkSeries::write", "time not increasing", "VtkSeries::write: time = 1 is invalid; allowed: > the last frame's time 1", [] { VtkSeries<Sphere> s(scratch_directory("vtk_repeat"), "f"); s.write(one_sphere_structure(), 1.0); s.write(one_sphere_structure(), 1.0); }},
+      {"write_section_svg", "width_px = 0", "width_px = 0 is invalid; allowed: finite and > 0", [] { std::ostringstream out; write_section_svg(out, one_sphere_structure(), mid_plane(), unit_box(), {.width_px = 0.0}); }},
+      {"write_section_svg", "margin_px >= width / 2", "margin_px = 400 is invalid; allowed: < width_px / 2", [] { std::ostringstream out; write_section_svg(out, one_sphere_structure(), mid_plane(), unit_box(), {.width_px = 800.0, .margin_px = 400.0}); }},
+      {"write_section_svg", "outline_vertices = 2", "outline_vertices = 2 is invalid; allowed: >= 3", [] { std::ostringstream out; write_section_svg(out, one_sphere_structure(), mid_plane(), unit_box(), {.outline_vertices = 2}); }},
+      {"write_section_svg", "plane misses the container", "write_section_svg: the plane does not cut the container", [] { std::ostringstream out; SectionPlane p = mid_plane(); p.point = Vec3(0, 0, 5); write_section_svg(out, one_sphere_structure(), p, unit_box()); }},
+      // grading/
+      {"uniform_by_volume", "d_min = d_max", "uniform_by_volume: d_min = 2 is invalid; allowed: < d_max = 2", [] { uniform_by_volume(2.0, 2.0); }},
+      {"uniform_by_volume", "d_max = NaN", "uniform_by_volume: d_max = nan is invalid; allowed: finite and > 0", [] { uniform_by_volume(1.0, nan); }},
+      {"sieve_table", "no sieves", "sieve_table: sieve count = 0 is invalid", [] { sieve_table(std::vector<double>{}, std::vector<double>{}); }},
+      {"sieve_table", "sizes[0] = 0", "sieve_table: sizes[0] = 0 is invalid; allowed: finite and > 0", [] { sieve_table(std::vector{0.0, 2.0, 4.0}, std::vector{0.0, 50.0, 100.0}); }},
+      {"sieve_table", "percent_passing decreases", "sieve_table: percent_passing[2] = 40 is invalid", [] { sieve_table(std::vector{1.0, 2.0, 4.0, 8.0}, std::vector{0.0, 50.0, 40.0, 100.0}); }},
+      {"Grading::number_quantile", "u = 1.5", "Grading::number_quantile: u = 1.5 is invalid; allowed: [0, 1]", [] { uniform_by_volume(1.0, 2.0).number_quantile(1.5); }},
+      {"Grading::cumulative_volume_fraction", "d = NaN", "Grading::cumulative_volume_fraction: d = nan is invalid; allowed: not NaN", [] { uniform_by_volume(1.0, 2.0).cumulative_volume_fraction(nan); }},
+      {"Grading::sample_sizes_to_volume", "total_volume = -1", "Grading::sample_sizes_to_volume: total_volume = -1 is invalid; allowed: finite and > 0", [] { Rng rng(1); uniform_by_volume(1.0, 2.0).sample_sizes_to_volume(rng, -1.0, 0.5); }},
+      {"Grading::sample_sizes_to_volume", "volume_per_d3 = 0", "Grading::sample_sizes_to_volume: volume_per_d3 = 0 is invalid; allowed: finite and > 0", [] { Rng rng(1); uniform_by_volume(1.0, 2.0).sample_sizes_to_volume(rng, 1.0, 0.0); }},
+      {"Grading::particles_per_unit_volume", "volume_per_d3 = NaN", "Grading::particles_per_unit_volume: volume_per_d3 = nan is invalid; allowed: finite and > 0", [] { uniform_by_volume(1.0, 2.0).particles_per_unit_volume(nan); }},
+      {"achieved_cumulative", "no particles", "achieved_cumulative: sizes is empty; allowed: at least one particle", [] { achieved_cumulative(std::vector<double>{}, std::vector<double>{}, std::vector{1.0}); }},
+      {"achieved_cumulative", "sizes[1] = -1", "achieved_cumulative: sizes[1] = -1 is invalid; allowed: finite and > 0", [] { achieved_cumulative(std::vector{1.0, -1.0}, std::vector{1.0, 1.0}, std::vector{1.0}); }},
+      {"achieved_cumulative", "sieve_sizes[0] = 0", "achieved_cumulative: sieve_sizes[0] = 0 is invalid; allowed: finite and > 0", [] { achieved_cumulative(std::vector{1.0}, std::vector{1.0}, std::vector{0.0}); }},
+      {"kolmogorov_distance", "volumes[0] = NaN", "kolmogorov_distance: volumes[0] = nan is invalid; allowed: finite and > 0", [] { kolmogorov_distance(uniform_by_volume(1.0, 2.0), std::vector{1.5}, std::vector{nan}); }},
+      {"compare_grading", "no particles", "achieved_cumulative: sizes is empty; allowed: at least one particle", [] { compare_grading(uniform_by_volume(1.0, 2.0), std::vector<double>{}, std::vector{1.0}); }},
       // clang-format on
   };
   return table;
@@ -223,6 +414,49 @@ TEST_CASE("Bad input: every entry point throws invalid_argument naming value and
     try {
       row.call();
     } catch (const std::invalid_argument& error) {
+      threw = true;
+      CHECK_THAT(std::string(error.what()), Catch::Contains(row.message));
+    } catch (const std::exception& error) {
+      FAIL_CHECK("threw another exception: " << error.what());
+      threw = true;
+    }
+    CHECK(threw);
+  }
+}
+
+/// A path in a directory that does not exist, so opening it fails for reading and writing.
+const std::string missing = "/nonexistent_grainpack_directory/file";
+
+const std::vector<Row>& file_rows() {
+  static const std::vector<Row> table{
+      // clang-format off
+      // entry point | input | expected message fragment (names the path) | call
+      {"write_particle_csv", "directory missing", "write_particle_csv: '/nonexistent_grainpack_directory/file.csv': cannot open for writing", [] { write_particle_csv(missing + ".csv", one_sphere_structure()); }},
+      {"read_particle_csv", "file missing", "read_particle_csv: '/nonexistent_grainpack_directory/file.csv': cannot open for reading", [] { read_particle_csv(missing + ".csv"); }},
+      {"write_obj", "directory missing", "write_obj: '/nonexistent_grainpack_directory/file.obj': cannot open for writing", [] { write_obj(missing + ".obj", one_sphere_structure()); }},
+      {"read_obj", "file missing", "read_obj: '/nonexistent_grainpack_directory/file.obj': cannot open for reading", [] { read_obj(missing + ".obj"); }},
+      {"write_stl", "directory missing", "write_stl: '/nonexistent_grainpack_directory/file.stl': cannot open for writing", [] { write_stl(missing + ".stl", one_sphere_structure()); }},
+      {"read_stl", "file missing", "read_stl: '/nonexistent_grainpack_directory/file.stl': cannot open for reading", [] { read_stl(missing + ".stl"); }},
+      {"write_particle_mesh_files", "directory is a file", "write_particle_mesh_files: '/proc/self/status/meshes': cannot create directory", [] { write_particle_mesh_files("/proc/self/status/meshes", one_sphere_structure()); }},
+      {"write_vtp", "directory missing", "write_vtp: '/nonexistent_grainpack_directory/file.vtp': cannot open for writing", [] { write_vtp(missing + ".vtp", one_sphere_structure()); }},
+      {"VtkSeries", "directory cannot be made", "VtkSeries: '/proc/self/status/series': cannot create directory", [] { VtkSeries<Sphere>("/proc/self/status/series", "frame"); }},
+      {"write_section_svg", "directory missing", "write_section_svg: '/nonexistent_grainpack_directory/file.svg': cannot open for writing", [] { write_section_svg(missing + ".svg", one_sphere_structure(), mid_plane(), unit_box()); }},
+      {"save_checkpoint", "directory missing", "checkpoint /nonexistent_grainpack_directory/file.gpck: cannot create", [] { save_checkpoint(missing + ".gpck", one_sphere_world()); }},
+      {"load_checkpoint", "file missing", "checkpoint /nonexistent_grainpack_directory/file.gpck: cannot open for reading", [] { load_checkpoint<World<Sphere>>(missing + ".gpck"); }},
+      {"restore_checkpoint", "file missing", "checkpoint /nonexistent_grainpack_directory/file.gpck: cannot open for reading", [] { auto w = one_sphere_world(); restore_checkpoint(missing + ".gpck", w); }},
+      // clang-format on
+  };
+  return table;
+}
+
+TEST_CASE("Bad input: writers given bad paths and readers given missing files throw runtime_error naming the path",
+          "[input][io]") {
+  for (const Row& row : file_rows()) {
+    INFO(row.entry_point << ", " << row.input);
+    bool threw = false;
+    try {
+      row.call();
+    } catch (const std::runtime_error& error) {
       threw = true;
       CHECK_THAT(std::string(error.what()), Catch::Contains(row.message));
     } catch (const std::exception& error) {

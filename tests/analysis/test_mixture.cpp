@@ -10,31 +10,15 @@
 #include "grainpack/analysis/mixture.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "support/test_shapes.hpp"
 
 using grainpack::Mat3;
 using grainpack::Vec3;
 
 namespace {
 
-// A host code's own shape, written outside include/: a box with full sides 2*half.
-struct Box {
-  Vec3 half;
-  Vec3 support(const Vec3& d) const {
-    return {d.x() >= 0 ? half.x() : -half.x(), d.y() >= 0 ? half.y() : -half.y(),
-            d.z() >= 0 ? half.z() : -half.z()};
-  }
-  double volume() const { return 8.0 * half.prod(); }
-  double surface_area() const {
-    return 8.0 * (half.x() * half.y() + half.y() * half.z() + half.z() * half.x());
-  }
-  Mat3 unit_density_inertia() const {
-    const Vec3 s = 4.0 * half.cwiseProduct(half);
-    const double m = volume();
-    return Vec3(m / 12 * (s.y() + s.z()), m / 12 * (s.x() + s.z()), m / 12 * (s.x() + s.y()))
-        .asDiagonal();
-  }
-  double bounding_radius() const { return half.norm(); }
-};
+// A host code's own shape, written outside include/ (tests/support/test_shapes.hpp).
+using grainpack_test::Box;
 
 // Boxes a x b x c (a >= b >= c) with their sieve sizes from the derivation in
 // test_sieve_size.cpp: min(b, (b + c) / sqrt 2).

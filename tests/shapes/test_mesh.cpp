@@ -16,6 +16,7 @@
 #include "grainpack/shapes/mesh.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "support/test_shapes.hpp"
 
 using grainpack::area;
 using grainpack::enclosed_volume;
@@ -31,22 +32,8 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-/// A host shape defined here, not in the library: a capsule (segment of half-length `half`
-/// along z, inflated by `radius`). V = pi r^2 L + 4/3 pi r^3, S = 2 pi r L + 4 pi r^2, L = 2 half.
-struct Capsule {
-  double half;
-  double radius;
-  Vec3 support(const Vec3& d) const {
-    const double scale = d.cwiseAbs().maxCoeff();
-    if (!(scale > 0.0)) return Vec3::Zero();
-    const Vec3 u = (d / scale).normalized();
-    return Vec3(0, 0, d.z() >= 0.0 ? half : -half) + radius * u;
-  }
-  double volume() const { return pi * radius * radius * 2 * half + 4.0 / 3.0 * pi * std::pow(radius, 3); }
-  double surface_area() const { return 2 * pi * radius * 2 * half + 4 * pi * radius * radius; }
-  Mat3 unit_density_inertia() const { return Mat3::Identity(); }  // not used here
-  double bounding_radius() const { return half + radius; }
-};
+/// A host shape defined outside the library (tests/support/test_shapes.hpp): a capsule.
+using grainpack_test::Capsule;
 static_assert(grainpack::Shape<Capsule> && !grainpack::Polytope<Capsule>);
 
 /// A host polytope defined here: the box |x| <= hx, |y| <= hy, |z| <= hz as vertices and
@@ -224,7 +211,7 @@ TEST_CASE("Mesh: a host capsule tessellates with no library change", "[shapes]")
   CHECK(area(mesh) < capsule.surface_area());
   CHECK(area(mesh) > capsule.surface_area() * (1.0 - 2.0 * deviation / capsule.radius) - 1e-12);
   for (const Vec3& p : mesh.vertices) {  // vertices on the capsule surface
-    const Vec3 axis_point(0, 0, std::clamp(p.z(), -capsule.half, capsule.half));
+    const Vec3 axis_point(0, 0, std::clamp(p.z(), -capsule.half_length, capsule.half_length));
     CHECK((p - axis_point).norm() == Approx(capsule.radius).epsilon(1e-12));
   }
 }

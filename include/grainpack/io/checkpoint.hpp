@@ -3,6 +3,7 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -190,21 +191,25 @@ class CheckpointReader {
     text >> rng;
     if (!text) fail("a random generator state does not parse");
   }
+  // Vectors grow element by element as the bytes are read, not by the stored count up front: an
+  // element takes up to 15 times its encoded size in memory (a PairState: 120 against 8), so a
+  // count that passes count(1) could still ask for far more memory than the file justifies.
   template <class T>
   void operator()(std::vector<T>& values) {
-    values.resize(count(1));
-    for (T& v : values) (*this)(v);
+    const std::size_t n = count(1);
+    values.clear();
+    for (std::size_t i = 0; i < n; ++i) (*this)(values.emplace_back());
   }
   template <class T, class F>
   void sequence(std::vector<T>& values, F&& visit_element) {
-    values.resize(count(1));
-    for (T& v : values) visit_element(v);
+    const std::size_t n = count(1);
+    values.clear();
+    for (std::size_t i = 0; i < n; ++i) visit_element(values.emplace_back());
   }
   template <class S>
   void shapes(std::vector<S>& values) {
     const std::size_t n = count(1);
     values.clear();
-    values.reserve(n);
     const auto reference = reference_.find(std::type_index(typeid(S)));
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t begin = position_;
@@ -362,6 +367,7 @@ void visit_configuration(Def& def, Materials& materials, Archive& ar) {
   ar(gjk), ar(calls);
   if constexpr (!std::is_const_v<Def>) {
     if (law > 1) ar.fail("contact law " + std::to_string(law));
+    if (method > 2) ar.fail("narrowphase method " + std::to_string(method));
     def.contact_law = static_cast<ContactLawKind>(law);
     def.narrowphase.method = static_cast<decltype(def.narrowphase.method)>(method);
     def.narrowphase.gjk_max_iterations = gjk;
@@ -384,12 +390,10 @@ void visit_extra(Archive& ar, T& extra) {
   }
 }
 
-inline std::vector<unsigned char> read_checkpoint_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("checkpoint " + file + ": cannot open for reading");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error("checkpoint " + file + ": read error");
+/// The payload of a checkpoint file's bytes, after checking the header (magic, version, length,
+/// checksum); std::runtime_error naming `file` otherwise.
+inline std::vector<unsigned char> checkpoint_payload(std::vector<unsigned char> bytes,
+                                                     const std::string& file) {
   if (bytes.size() < checkpoint_header_size) {
     throw std::runtime_error("checkpoint " + file + ": truncated: " + std::to_string(bytes.size()) +
                              " bytes, the header alone needs " +
@@ -424,16 +428,97 @@ inline std::vector<unsigned char> read_checkpoint_file(const std::filesystem::pa
   return bytes;
 }
 
+/// The 32-byte header for `payload`.
+inline std::vector<unsigned char> checkpoint_header(const std::vector<unsigned char>& payload) {
+  CheckpointWriter header;
+  header.bytes(checkpoint_magic, 8);
+  header.u32(checkpoint_version);
+  header.u32(0);
+  header.u64(payload.size());
+  header.u64(fnv1a64(payload.data(), payload.size()));
+  return header.buffer();
+}
+
+inline std::vector<unsigned char> read_checkpoint_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("checkpoint " + file + ": cannot open for reading");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error("checkpoint " + file + ": read error");
+  return checkpoint_payload(std::move(bytes), file);
+}
+
+/// The payload save_checkpoint writes for `world` and `extra`.
+template <Shape... Ws, class... Extra>
+std::vector<unsigned char> checkpoint_payload_of(const World<Ws...>& world, const Extra&... extra) {
+  CheckpointWriter writer;
+  writer(WorldShapes<World<Ws...>>::names());
+  WorldDef def = world.def();
+  std::vector<Material> materials = world.materials();
+  visit_configuration(std::as_const(def), std::as_const(materials), writer);
+  world.save_state(writer);
+  writer.u64(sizeof...(Extra));
+  (visit_extra(writer, extra), ...);
+  return writer.buffer();
+}
+
+/// Checks what World::load_state reads without checking, as far as the World's public state
+/// shows it: the domain (the constructor checked the stored WorldDef's; the state carries its
+/// own), and per particle a material in range, ids that are a permutation of 0..n-1, a finite
+/// state and positive masses, moments and radii. A corrupt state fails here, not in a later step.
+template <Shape... Ws>
+void check_loaded_world(const World<Ws...>& world, const CheckpointReader& reader) {
+  try {
+    const World<Ws...> same_configuration(world.def(), world.materials());
+  } catch (const std::invalid_argument& error) {
+    reader.fail(std::string("the state's configuration: ") + error.what());
+  }
+  std::vector<bool> seen(world.size(), false);
+  std::size_t total = 0;
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto check_set = [&](const auto& set, std::string_view type) {
+    total += set.size();
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const std::string particle = std::string(type) + " " + std::to_string(i);
+      if (set.material[i] >= world.materials().size()) {
+        reader.fail(particle + ": material " + std::to_string(set.material[i]) + " of " +
+                    std::to_string(world.materials().size()));
+      }
+      if (set.id[i] >= seen.size() || seen[set.id[i]]) {
+        reader.fail(particle + ": id " + std::to_string(set.id[i]) + " is out of range or repeated");
+      }
+      seen[set.id[i]] = true;
+      const bool finite = set.position[i].allFinite() && set.orientation[i].coeffs().allFinite() &&
+                          set.orientation[i].norm() > 0.0 && set.velocity[i].allFinite() &&
+                          set.angular_velocity[i].allFinite() && set.angular_momentum[i].allFinite() &&
+                          set.force[i].allFinite() && set.torque[i].allFinite() &&
+                          set.principal_to_body[i].coeffs().allFinite();
+      if (!finite) reader.fail(particle + ": a non-finite state");
+      if (!(positive(set.inverse_mass[i]) && positive(set.inverse_moments[i].minCoeff()) &&
+            std::isfinite(set.inverse_moments[i].maxCoeff()) && positive(set.bounding_radius[i]) &&
+            positive(set.contact_radius[i]))) {
+        reader.fail(particle + ": a mass, moment or radius not finite and > 0");
+      }
+    }
+  };
+  (check_set(world.template particles<Ws>(), ShapeCodec<Ws>::name), ...);
+  if (total != world.size()) {
+    reader.fail(std::to_string(total) + " particles in the sets, " + std::to_string(world.size()) +
+                " in the id table");
+  }
+}
+
+/// The World and extra objects of a checked payload (see checkpoint_payload); `file` names it
+/// in errors.
 template <class W, class... Extra>
-W read_world(const std::filesystem::path& path, const W* keep, std::size_t* inexact,
-             Extra&... extra) {
-  const std::vector<unsigned char> payload = read_checkpoint_file(path);
-  CheckpointReader reader(payload.data(), payload.size(), path.string());
+W read_world_payload(const std::vector<unsigned char>& payload, const std::string& file,
+                     const W* keep, std::size_t* inexact, Extra&... extra) {
+  CheckpointReader reader(payload.data(), payload.size(), file);
   std::vector<std::string> names;
   reader(names);
   const std::vector<std::string> expected = WorldShapes<W>::names();
   if (names != expected) {
-    throw std::runtime_error("checkpoint " + path.string() + ": holds shape types (" +
+    throw std::runtime_error("checkpoint " + file + ": holds shape types (" +
                              joined(names) + "), the World has (" + joined(expected) + ")");
   }
   WorldDef def;
@@ -452,9 +537,10 @@ W read_world(const std::filesystem::path& path, const W* keep, std::size_t* inex
     }(*keep);
   }
   world.load_state(reader);
+  check_loaded_world(world, reader);
   std::uint64_t extras = reader.u64();
   if (extras != sizeof...(Extra)) {
-    throw std::runtime_error("checkpoint " + path.string() + ": holds " + std::to_string(extras) +
+    throw std::runtime_error("checkpoint " + file + ": holds " + std::to_string(extras) +
                              " protocol objects, the caller asked for " +
                              std::to_string(sizeof...(Extra)));
   }
@@ -462,6 +548,12 @@ W read_world(const std::filesystem::path& path, const W* keep, std::size_t* inex
   if (!reader.at_end()) reader.fail("unread bytes after the last object");
   if (inexact != nullptr) *inexact = reader.inexact_shapes();
   return world;
+}
+
+template <class W, class... Extra>
+W read_world(const std::filesystem::path& path, const W* keep, std::size_t* inexact,
+             Extra&... extra) {
+  return read_world_payload<W>(read_checkpoint_file(path), path.string(), keep, inexact, extra...);
 }
 
 }  // namespace detail
@@ -472,22 +564,8 @@ W read_world(const std::filesystem::path& path, const W* keep, std::size_t* inex
 template <Shape... Ws, class... Extra>
 void save_checkpoint(const std::filesystem::path& path, const World<Ws...>& world,
                      const Extra&... extra) {
-  CheckpointWriter writer;
-  writer(detail::WorldShapes<World<Ws...>>::names());
-  WorldDef def = world.def();
-  std::vector<Material> materials = world.materials();
-  detail::visit_configuration(std::as_const(def), std::as_const(materials), writer);
-  world.save_state(writer);
-  writer.u64(sizeof...(Extra));
-  (detail::visit_extra(writer, extra), ...);
-
-  const std::vector<unsigned char>& payload = writer.buffer();
-  CheckpointWriter header;
-  header.bytes(detail::checkpoint_magic, 8);
-  header.u32(detail::checkpoint_version);
-  header.u32(0);
-  header.u64(payload.size());
-  header.u64(detail::fnv1a64(payload.data(), payload.size()));
+  const std::vector<unsigned char> payload = detail::checkpoint_payload_of(world, extra...);
+  const std::vector<unsigned char> header = detail::checkpoint_header(payload);
 
   const std::string file = path.string();
   std::filesystem::path temporary = path;
@@ -495,8 +573,7 @@ void save_checkpoint(const std::filesystem::path& path, const World<Ws...>& worl
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("checkpoint " + file + ": cannot create " + temporary.string());
-    out.write(reinterpret_cast<const char*>(header.buffer().data()),
-              static_cast<std::streamsize>(header.buffer().size()));
+    out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     out.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(payload.size()));
     out.flush();
     if (!out) {

@@ -121,16 +121,16 @@ void write_particle_csv(const std::filesystem::path& path, const Source& source,
   detail::close_output(where, path, out);
 }
 
-/// Reads a particle list written by write_particle_csv. Throws std::runtime_error naming the
-/// path and line for a file that cannot be read or a malformed row.
-inline CsvParticleList read_particle_csv(const std::filesystem::path& path) {
+namespace detail {
+
+/// read_particle_csv on the text of a file; `path` names it in errors.
+inline CsvParticleList parse_particle_csv(std::string_view content, const std::filesystem::path& path) {
   constexpr std::string_view where = "read_particle_csv";
-  const std::string content = detail::read_file(where, path, false);
   CsvParticleList list;
   std::size_t line_number = 0, begin = 0;
   bool have_columns = false;
   const auto fail = [&](const std::string& what) {
-    detail::throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
+    throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
   };
   while (begin < content.size()) {
     std::size_t end = content.find('\n', begin);
@@ -167,24 +167,42 @@ inline CsvParticleList read_particle_csv(const std::filesystem::path& path) {
     }
     if (fields.size() != 13) fail(std::to_string(fields.size()) + " fields; expected 13");
     CsvParticle p;
-    if (!detail::parse_number(fields[0], p.id)) fail("id '" + std::string(fields[0]) + "' is not a count");
-    if (!detail::parse_number(fields[1], p.shape_type)) fail("shape_type '" + std::string(fields[1]) + "' is not a count");
+    if (!parse_number(fields[0], p.id)) fail("id '" + std::string(fields[0]) + "' is not a count");
+    if (!parse_number(fields[1], p.shape_type)) fail("shape_type '" + std::string(fields[1]) + "' is not a count");
     p.shape = std::string(fields[2]);
     double v[10];
     for (int k = 0; k < 10; ++k) {
-      if (!detail::parse_number(fields[3 + k], v[k]) || !std::isfinite(v[k])) {
+      if (!parse_number(fields[3 + k], v[k]) || !std::isfinite(v[k])) {
         fail("field " + std::to_string(4 + k) + " '" + std::string(fields[3 + k]) + "' is not a finite number");
       }
+    }
+    for (const int k : {0, 8, 9}) {
+      if (!(v[k] > 0.0)) fail("field " + std::to_string(4 + k) + " '" + std::string(fields[3 + k]) + "' is not > 0");
     }
     p.size = v[0];
     p.position = Vec3(v[1], v[2], v[3]);
     p.orientation = Eigen::Quaterniond(v[4], v[5], v[6], v[7]);
+    // The writer stores unit quaternions to full precision; 1e-6 also admits 7-digit text from
+    // other tools, and a zero or garbage quaternion never reaches a pose as NaN.
+    if (!(std::abs(p.orientation.norm() - 1.0) <= 1e-6)) {
+      fail("the quaternion (fields 8-11) has norm " + to_text(p.orientation.norm()) + "; expected 1");
+    }
     p.volume = v[8];
     p.surface_area = v[9];
     list.particles.push_back(std::move(p));
   }
-  if (!have_columns) detail::throw_file_error(where, path, "no column header line");
+  if (!have_columns) throw_file_error(where, path, "no column header line");
   return list;
+}
+
+}  // namespace detail
+
+/// Reads a particle list written by write_particle_csv. Throws std::runtime_error naming the
+/// path and line for a file that cannot be read or a malformed row (wrong field count, a number
+/// that does not parse or is not finite, a size, volume or area not > 0, a quaternion not of
+/// unit norm).
+inline CsvParticleList read_particle_csv(const std::filesystem::path& path) {
+  return detail::parse_particle_csv(detail::read_file("read_particle_csv", path, false), path);
 }
 
 }  // namespace grainpack

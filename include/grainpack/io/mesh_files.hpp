@@ -281,9 +281,13 @@ std::vector<std::filesystem::path> write_particle_mesh_files(const std::filesyst
 /// fanned into triangles; "f a/b/c" forms and negative, relative indices accepted; other lines
 /// ignored). Throws std::runtime_error naming the path and line on a malformed or out-of-range
 /// entry.
-inline TriangleMesh read_obj(const std::filesystem::path& path) {
+inline TriangleMesh read_obj(const std::filesystem::path& path);
+
+namespace detail {
+
+/// read_obj on the text of a file; `path` names it in errors.
+inline TriangleMesh parse_obj(std::string_view content, const std::filesystem::path& path) {
   constexpr std::string_view where = "read_obj";
-  const std::string content = detail::read_file(where, path, false);
   TriangleMesh mesh;
   std::size_t begin = 0, line_number = 0;
   const auto fail = [&](const std::string& what) {
@@ -336,12 +340,22 @@ inline TriangleMesh read_obj(const std::filesystem::path& path) {
   return mesh;
 }
 
+}  // namespace detail
+
+inline TriangleMesh read_obj(const std::filesystem::path& path) {
+  return detail::parse_obj(detail::read_file("read_obj", path, false), path);
+}
+
 /// Reads an STL file, binary or ASCII (ASCII if it starts with "solid" and its size is not that
 /// of a binary file with the triangle count of its header). Vertices with identical
 /// coordinates are merged. Throws std::runtime_error naming the path on malformed content.
-inline TriangleMesh read_stl(const std::filesystem::path& path) {
+inline TriangleMesh read_stl(const std::filesystem::path& path);
+
+namespace detail {
+
+/// read_stl on the bytes of a file; `path` names it in errors.
+inline TriangleMesh parse_stl(std::string_view content, const std::filesystem::path& path) {
   constexpr std::string_view where = "read_stl";
-  const std::string content = detail::read_file(where, path, true);
   detail::VertexWelder welder;
   TriangleMesh mesh;
   bool binary = content.size() >= 84;
@@ -370,9 +384,15 @@ inline TriangleMesh read_stl(const std::filesystem::path& path) {
       mesh.triangles.push_back(triangle);
     }
   } else {
+    // Vertices count only inside "outer loop" ... "endloop", and the file must reach
+    // "endsolid": a truncated file is an error, not a mesh missing its last facets.
     std::size_t begin = 0, line_number = 0;
-    std::vector<int> loop;
-    while (begin < content.size()) {
+    std::vector<Vec3> loop;
+    bool in_loop = false, ended = false;
+    const auto fail = [&](const std::string& what) {
+      throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
+    };
+    while (begin < content.size() && !ended) {
       std::size_t end = content.find('\n', begin);
       if (end == std::string::npos) end = content.size();
       std::string_view line(content.data() + begin, end - begin);
@@ -381,29 +401,40 @@ inline TriangleMesh read_stl(const std::filesystem::path& path) {
       while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
       if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       if (line.substr(0, 7) == "vertex ") {
+        if (!in_loop) fail("a vertex outside 'outer loop' ... 'endloop'");
         Vec3 p;
         std::string_view rest = line.substr(7);
         for (int k = 0; k < 3; ++k) {
           while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
           const std::size_t stop = std::min(rest.find(' '), rest.size());
-          if (!detail::parse_number(rest.substr(0, stop), p[k]) || !std::isfinite(p[k])) {
-            detail::throw_file_error(where, path, "line " + std::to_string(line_number) + ": bad vertex");
-          }
+          if (!parse_number(rest.substr(0, stop), p[k]) || !std::isfinite(p[k])) fail("bad vertex");
           rest.remove_prefix(stop);
         }
-        loop.push_back(welder.index(p));
+        loop.push_back(p);
+      } else if (line.substr(0, 10) == "outer loop") {
+        if (in_loop) fail("'outer loop' inside a loop");
+        in_loop = true;
       } else if (line.substr(0, 7) == "endloop") {
-        if (loop.size() != 3) {
-          detail::throw_file_error(where, path, "line " + std::to_string(line_number) + ": a loop of " +
-                                                    std::to_string(loop.size()) + " vertices; expected 3");
-        }
-        mesh.triangles.push_back({loop[0], loop[1], loop[2]});
+        if (!in_loop) fail("'endloop' without 'outer loop'");
+        if (loop.size() != 3) fail("a loop of " + std::to_string(loop.size()) + " vertices; expected 3");
+        mesh.triangles.push_back({welder.index(loop[0]), welder.index(loop[1]), welder.index(loop[2])});
         loop.clear();
+        in_loop = false;
+      } else if (line.substr(0, 8) == "endsolid") {
+        if (in_loop) fail("'endsolid' inside a loop");
+        ended = true;
       }
     }
+    if (!ended) fail("the file ends before 'endsolid' (truncated?)");
   }
   mesh.vertices = welder.take();
   return mesh;
+}
+
+}  // namespace detail
+
+inline TriangleMesh read_stl(const std::filesystem::path& path) {
+  return detail::parse_stl(detail::read_file("read_stl", path, true), path);
 }
 
 }  // namespace grainpack

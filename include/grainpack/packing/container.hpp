@@ -173,6 +173,7 @@ double solid_volume(const World<Ws...>& world) {
 /// container, as the protocols keep them; the small contact overlaps with walls count inside).
 template <Shape... Ws>
 double container_packing_fraction(const World<Ws...>& world, const Container& container) {
+  validate(container, "container_packing_fraction");  // a flat box would give inf or NaN
   return solid_volume(world) / container.volume();
 }
 
@@ -184,6 +185,7 @@ template <Shape... Ws>
 double slab_packing_fraction(const World<Ws...>& world, const Container& container, double lo,
                              double hi) {
   constexpr const char* where = "slab_packing_fraction";
+  validate(container, where);
   detail::require_finite(where, "lo", lo);
   detail::require_finite(where, "hi", hi);
   if (!(hi > lo)) detail::throw_invalid(where, "hi - lo", hi - lo, "> 0");
