@@ -27,3 +27,17 @@ endif()
 add_custom_target(figures ${figure_commands}
   DEPENDS reproduce_tables figure3_composite_sv figure4_ellipsoid_contours figure5_6a_cement_sv
   COMMENT "Tables and figures of He et al. (2015) into ${figures_dir}" VERBATIM)
+
+# `cmake --build build --target pack_cement_run` (and pack_crushed_rock_run, pack_gravel_run,
+# pack_spheres_run) runs a packing example on its defaults into build/<name>; where gnuplot and
+# examples/plot/<name>.gp exist, the picture <name>.png follows.
+foreach(example IN ITEMS pack_cement pack_crushed_rock pack_gravel pack_spheres)
+  set(run_dir ${PROJECT_BINARY_DIR}/${example})
+  set(run_commands COMMAND $<TARGET_FILE:${example}> --out ${run_dir})
+  if(GNUPLOT_EXECUTABLE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot/${example}.gp)
+    list(APPEND run_commands COMMAND ${GNUPLOT_EXECUTABLE} -e "dir='${run_dir}'"
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/plot/${example}.gp)
+  endif()
+  add_custom_target(${example}_run ${run_commands} DEPENDS ${example}
+    COMMENT "${example} on its defaults into ${run_dir}" USES_TERMINAL VERBATIM)
+endforeach()

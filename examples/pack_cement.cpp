@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Cement grains packed as in He et al. (2015), Figures 6(b) and 7(a): 1000 random octahedra
+// (cement_octahedron_set, calibrated to the reference cement's a' = 5.8), longest axis 10-50 um,
+// inserted at random into a walled box (the loose structure), then compacted concurrently: all
+// grains move under DEM (frictionless, Hertz) while the box shrinks, to a target packing
+// fraction (default 0.55) or, with --target 0, to jamming. Reports the loose and compacted
+// packing fractions (whole box and bulk away from the walls), the S-V fit of the packed grains
+// against the reference cement, a plane section (section.svg, as Figure 7(a)) with its area
+// fraction beside the volume fraction, the wall profile and the coordination. Writes into
+// --out: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (the run as a time series for
+// ParaView), section.svg, section.dat, sv.csv, profile.csv, history.csv, summary.txt,
+// summary.csv and plot_values.gp; examples/plot/pack_cement.gp draws pack_cement.png from them
+// (the pack_cement_run target does both).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "packing_example.hpp"
+#include "grainpack/analysis/regression.hpp"
+#include "grainpack/analysis/shape_indices.hpp"
+#include "grainpack/grading/size_distribution.hpp"
+#include "grainpack/packing/shape_set.hpp"
+
+int main(int argc, char** argv) {
+  return examples::run_main("pack_cement", [&] {
+    using namespace grainpack;
+    examples::RunOptions run;
+    run.seed = 133;
+    run.out = "pack_cement";
+    examples::CompactionSettings settings;
+    examples::CommandLine line("pack_cement",
+                               "random octahedra (cement grains, longest axis 10-50 um) inserted loose into a "
+                               "walled box and compacted concurrently (He et al. 2015, Figures 6b and 7a)");
+    examples::add_run_options(line, run, 10000);
+    examples::add_compaction_options(line, settings);
+    if (!line.parse(argc, argv)) return 0;
+    if (run.large && !line.given("--count")) run.count = 10000;
+    examples::settle_compaction_options(line, settings);
+    std::filesystem::create_directories(run.out);
+    const auto wall_start = std::chrono::steady_clock::now();
+    using examples::format;
+    constexpr double um = 1e-6;
+
+    // Longest axis uniform BY NUMBER in 10-50 um, as Figure 6(a) draws it: then the volume
+    // passing grows as d^4 - d_min^4, a Fuller curve with exponent 4 on [10, 50] um.
+    const Grading grading = fuller(10 * um, 50 * um, 4.0);
+    const ShapeSet<ConvexPolyhedron> set = cement_octahedron_set();
+    Rng rng(run.seed);
+    std::vector<SampledParticle<ConvexPolyhedron>> particles = sample_particles(set, grading, run.count, rng);
+
+    // S-V of the grains in um, against the reference cement (He et al. 2015, section 3).
+    std::vector<double> areas, volumes;
+    {
+      const auto sv = examples::open_output(run.out, "sv.csv");
+      std::fprintf(sv.get(), "longest_axis_um,volume_um3,surface_area_um2,a_prime\n");
+      for (const auto& p : particles) {
+        volumes.push_back(p.volume / (um * um * um));
+        areas.push_back(p.shape.surface_area() / (um * um));
+        std::fprintf(sv.get(), "%.5g,%.6g,%.6g,%.6f\n", p.size / um, volumes.back(), areas.back(), a_prime(p.shape));
+      }
+    }
+    const APrimeFit fit = fit_a_prime(areas, volumes);
+    const PowerLawFit power = fit_power_law(areas, volumes);
+
+    // Cement (3150 kg/m^3) with the soft DEM modulus; frictionless, so that the compaction
+    // reaches the dense random state of the shapes rather than a frictional loose one.
+    const Material cement{3150.0, 1e7, 0.3, 0.3, 0.0, 0.0};
+    World<ConvexPolyhedron> world(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, {cement});
+    examples::ProgressBar bar;
+    examples::History history;
+    std::printf("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu\n", run.count, run.seed);
+    const CompactionOptions compaction = settings.options();
+    const examples::CompactionRun packed = examples::insert_and_compact(
+        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "um", 1e6);
+    const CompactionResult& r = packed.compaction.result;
+
+    // A section like Figure 7(a): grey grains on a light ground (the scale bar is black).
+    SvgOptions svg;
+    svg.particle_fill = "#808080";
+    svg.particle_stroke = "#202020";
+    const examples::DenseAnalysis dense = examples::analyse_dense(world, r.container, 50 * um, 2.5 * um, run, "um", 1e6, svg);
+    history.write(run.out);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+    examples::Summary summary(format("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu",
+                                     world.size(), run.seed));
+    summary.add("S-V fit S = a' V^(2/3): a'", format("%.4f (CV %.2f%%)", fit.a_prime, 100.0 * fit.cv),
+                "reference cement 5.8, CV < 5% (Garboczi & Bullard)");
+    summary.add("S-V fit S = a V^b (um)", format("a %.3f, b %.4f, R^2 %.4f", power.a, power.b, power.r_squared),
+                "NIST cement 133: 8.0, 0.64, 0.98");
+    examples::add_compaction_rows(summary, packed, dense, compaction, "um", 1e6,
+                                  "octahedra, frictional: loose 0.52, dense 0.64 (Baker & Kudrolli 2010)");
+    summary.add("wall time", format("%.1f s", wall));
+    summary.write(run.out);
+    {  // the numbers examples/plot/pack_cement.gp puts in its titles
+      const auto values = examples::open_output(run.out, "plot_values.gp");
+      std::fprintf(values.get(),
+                   "area_fraction = %.6f\nvolume_fraction = %.6f\nloose_fraction = %.6f\ngrains_cut = %zu\n"
+                   "a_prime_fit = %.6f\nbulk_fraction = %.6f\n",
+                   dense.section.area_fraction, r.packing_fraction, packed.loose_fraction,
+                   dense.section.particles_cut, fit.a_prime, dense.bulk_fraction);
+    }
+    std::printf("\nwrote %s: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (%zu frames), section.svg,\n"
+                "  section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp\n",
+                run.out.c_str(), packed.frames);
+    return 0;
+  });
+}

@@ -1,0 +1,729 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// grainpack: realistic particle shapes and dense random packing for concrete technology.
+// What the packing examples (examples/pack_*.cpp) share: command-line options, a progress bar
+// on stderr with rate and ETA, the VTK time series and history of a run, the standard structure
+// outputs (CSV particle list, final .vtp, wall profile) and the summary table, and a compaction
+// that survives a World blow-up by falling back to the last good state.
+#pragma once
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "example_output.hpp"
+#include "grainpack/analysis/clipping.hpp"
+#include "grainpack/analysis/packing_statistics.hpp"
+#include "grainpack/analysis/world_structure.hpp"
+#include "grainpack/dem/world.hpp"
+#include "grainpack/io/csv.hpp"
+#include "grainpack/io/svg.hpp"
+#include "grainpack/io/vtk.hpp"
+#include "grainpack/packing/compaction.hpp"
+#include "grainpack/packing/container.hpp"
+#include "grainpack/packing/insertion.hpp"
+#include "grainpack/packing/progress.hpp"
+#include "grainpack/packing/shape_set.hpp"
+#include "grainpack/random.hpp"
+
+namespace examples {
+
+// ---- text ---------------------------------------------------------------------------------
+
+/// printf into a std::string.
+template <class... Args>
+std::string format(const char* pattern, Args... args) {
+  const int size = std::snprintf(nullptr, 0, pattern, args...);
+  std::string text(static_cast<std::size_t>(std::max(size, 0)) + 1, '\0');
+  std::snprintf(text.data(), text.size(), pattern, args...);
+  text.pop_back();
+  return text;
+}
+
+/// Wall-clock seconds as m:ss or h:mm:ss.
+inline std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "--:--";
+  const auto s = static_cast<long>(std::lround(seconds));
+  if (s >= 3600) return format("%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return format("%ld:%02ld", s / 60, s % 60);
+}
+
+// ---- command line -------------------------------------------------------------------------
+
+/// Options of the form --name value and flags --name; --help prints them with their defaults.
+class CommandLine {
+ public:
+  CommandLine(std::string program, std::string description)
+      : program_(std::move(program)), description_(std::move(description)) {}
+
+  void option(std::string name, std::size_t& value, std::string help) {
+    add(std::move(name), std::move(help), std::to_string(value), true, [&value, this](const std::string& text) {
+      value = static_cast<std::size_t>(to_number(text, false));
+    });
+  }
+  void option(std::string name, unsigned long long& value, std::string help) {
+    add(std::move(name), std::move(help), std::to_string(value), true, [&value, this](const std::string& text) {
+      value = static_cast<unsigned long long>(to_number(text, false));
+    });
+  }
+  void option(std::string name, double& value, std::string help) {
+    add(std::move(name), std::move(help), format("%g", value), true,
+        [&value, this](const std::string& text) { value = to_number(text, true); });
+  }
+  void option(std::string name, std::filesystem::path& value, std::string help) {
+    add(std::move(name), std::move(help), value.string(), true,
+        [&value](const std::string& text) { value = text; });
+  }
+  void flag(std::string name, bool& value, std::string help) {
+    add(std::move(name), std::move(help), "", false, [&value](const std::string&) { value = true; });
+  }
+
+  /// Parses argv; returns false if --help was asked (the help is then printed). Throws
+  /// std::invalid_argument naming an unknown option, a missing or a malformed value.
+  bool parse(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--help" || arg == "-h") {
+        print_help();
+        return false;
+      }
+      Entry* entry = find(arg);
+      if (!entry) throw std::invalid_argument("unknown option '" + arg + "' (see --help)");
+      current_ = arg;
+      if (entry->takes_value) {
+        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value (see --help)");
+        entry->set(argv[++i]);
+      } else {
+        entry->set("");
+      }
+      entry->given = true;
+    }
+    return true;
+  }
+
+  /// Whether option `name` was on the command line.
+  bool given(std::string_view name) const {
+    for (const Entry& e : entries_) {
+      if (e.name == name) return e.given;
+    }
+    return false;
+  }
+
+  void print_help() const {
+    std::printf("%s: %s\n\nOptions:\n", program_.c_str(), description_.c_str());
+    for (const Entry& e : entries_) {
+      std::string left = "  " + e.name + (e.takes_value ? " VALUE" : "");
+      if (left.size() < 22) left.resize(22, ' ');
+      std::printf("%s %s%s\n", left.c_str(), e.help.c_str(),
+                  e.takes_value ? (" (default " + e.default_text + ")").c_str() : "");
+    }
+    std::printf("  --help               this text\n");
+  }
+
+ private:
+  struct Entry {
+    std::string name, help, default_text;
+    bool takes_value;
+    std::function<void(const std::string&)> set;
+    bool given = false;
+  };
+  void add(std::string name, std::string help, std::string default_text, bool takes_value,
+           std::function<void(const std::string&)> set) {
+    entries_.push_back({std::move(name), std::move(help), std::move(default_text), takes_value, std::move(set)});
+  }
+  Entry* find(const std::string& name) {
+    for (Entry& e : entries_) {
+      if (e.name == name) return &e;
+    }
+    return nullptr;
+  }
+  double to_number(const std::string& text, bool real) const {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = real ? std::stod(text, &used) : static_cast<double>(std::stoull(text, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || text.empty() || !std::isfinite(value) || (!real && text[0] == '-')) {
+      throw std::invalid_argument(current_ + ": '" + text + "' is not " +
+                                  (real ? "a number" : "a non-negative integer"));
+    }
+    return value;
+  }
+
+  std::string program_, description_, current_;
+  std::vector<Entry> entries_;
+};
+
+/// The options every packing example has.
+struct RunOptions {
+  std::size_t count = 1000;
+  unsigned long long seed = 1;
+  std::filesystem::path out;
+  bool large = false;
+  std::size_t frames = 12;  ///< VTK frames per stage of the run (0: final state only)
+};
+
+inline void add_run_options(CommandLine& line, RunOptions& run, std::size_t large_count) {
+  line.option("--count", run.count, "number of particles");
+  line.option("--seed", run.seed, "random seed (every random choice follows from it)");
+  line.option("--out", run.out, "output directory (created)");
+  line.flag("--large", run.large, "the larger run: --count " + std::to_string(large_count) + " unless given");
+  line.option("--frames", run.frames, "VTK frames per stage of the run");
+}
+
+/// The options of the loose-then-compacted examples (insert_and_compact).
+struct CompactionSettings {
+  double loose = 0.3;               ///< packing fraction of the random insertion
+  double target = 0.55;             ///< compaction target; 0: until jammed
+  double strain = 3e-5;             ///< CompactionOptions::strain_per_step
+  std::size_t relax_steps = 3000;   ///< CompactionOptions::max_relaxation_steps
+
+  grainpack::CompactionOptions options() const {
+    grainpack::CompactionOptions o;
+    o.target_packing_fraction = target;
+    o.strain_per_step = strain;
+    o.max_relaxation_steps = relax_steps;
+    o.progress.interval_steps = 200;
+    return o;
+  }
+};
+
+inline void add_compaction_options(CommandLine& line, CompactionSettings& s) {
+  line.option("--loose", s.loose, "packing fraction of the random insertion (the loose structure), (0, 0.35]");
+  line.option("--target", s.target, "compaction target packing fraction; 0 compacts until jammed");
+  line.option("--strain", s.strain, "linear contraction of the box per compaction step");
+  line.option("--relax-steps", s.relax_steps,
+              "longest relaxation (pause or final) in steps; a pause this long means jammed");
+}
+
+/// After parsing: compaction until jammed keeps the library's longer relaxation (20000 steps)
+/// unless --relax-steps was given.
+inline void settle_compaction_options(const CommandLine& line, CompactionSettings& s) {
+  if (s.target == 0.0 && !line.given("--relax-steps")) s.relax_steps = grainpack::CompactionOptions{}.max_relaxation_steps;
+}
+
+/// Runs `body` and turns an exception into a message on stderr and exit code 1.
+template <class Body>
+int run_main(const char* program, Body&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\n%s: error: %s\n", program, e.what());
+    return 1;
+  }
+}
+
+// ---- progress -----------------------------------------------------------------------------
+
+/// A one-line progress bar on stderr, fed by a protocol's progress callback: stage, bar and
+/// percentage, packing fraction, largest overlap, rate and ETA. On a terminal it redraws the
+/// line in place; otherwise (a log file) it prints a line every 15 s.
+class ProgressBar {
+ public:
+  /// Fraction of the stage done in [0, 1] for a report, or negative if unknown.
+  using Estimate = std::function<double(const grainpack::Progress&)>;
+  /// Called with every report (e.g. to write VTK frames or the history).
+  using Listener = std::function<void(const grainpack::Progress&)>;
+
+  ProgressBar() : terminal_(isatty(fileno(stderr)) == 1) {}
+
+  /// A callback for one stage; `estimate` overrides Progress::fraction_done.
+  grainpack::ProgressCallback stage(std::string name, Estimate estimate = {}, Listener listener = {}) {
+    finish();
+    name_ = std::move(name);
+    start_ = std::chrono::steady_clock::now();
+    last_print_ = -1e9;
+    rate_ = 0.0;
+    active_ = true;
+    return [this, estimate = std::move(estimate), listener = std::move(listener)](const grainpack::Progress& p) {
+      if (listener) listener(p);
+      double done = estimate ? estimate(p) : p.fraction_done;
+      if (done > 1.0) done = 1.0;
+      const double elapsed = seconds();
+      if (p.steps_per_second > 0.0) rate_ = rate_ > 0.0 ? 0.7 * rate_ + 0.3 * p.steps_per_second : p.steps_per_second;
+      show(p, done, elapsed);
+      return true;
+    };
+  }
+
+  /// Ends the current stage's line.
+  void finish() {
+    if (!active_) return;
+    if (terminal_) std::fprintf(stderr, "\n");
+    else if (!last_line_.empty()) std::fprintf(stderr, "%s\n", last_line_.c_str());
+    std::fflush(stderr);
+    active_ = false;
+    last_line_.clear();
+  }
+
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  void show(const grainpack::Progress& p, double done, double elapsed) {
+    constexpr int width = 24;
+    std::string bar(width, '.');
+    std::string percent = "  ? ";
+    std::string eta = "ETA --:--";
+    if (done >= 0.0) {
+      const int filled = static_cast<int>(done * width);
+      for (int k = 0; k < filled; ++k) bar[static_cast<std::size_t>(k)] = '#';
+      percent = format("%3d%%", static_cast<int>(100.0 * done));
+      if (done > 0.01) eta = "ETA " + clock_text(elapsed * (1.0 - done) / done);
+    }
+    std::string line = format("%-11s [%s] %s %-11.*s", name_.c_str(), bar.c_str(), percent.c_str(),
+                              static_cast<int>(p.phase.size()), p.phase.data());
+    if (p.packing_fraction > 0.0) line += format("  phi %.4f", p.packing_fraction);
+    if (p.phase == "deposition") line += format("  t %.3f s  E_kin %.2e J", p.time, p.kinetic_energy);
+    if (p.phase != "insertion") line += format("  overlap %.2f%%", 100.0 * p.max_overlap);
+    const char* unit = p.phase == "insertion" ? "particles/s" : "steps/s";
+    line += rate_ >= 1e4 ? format("  %.1fk %s", rate_ / 1e3, unit) : format("  %.0f %s", rate_, unit);
+    line += "  " + clock_text(elapsed) + "  " + eta;
+    last_line_ = line;
+    if (terminal_) {
+      if (elapsed - last_print_ < 0.2) return;
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+    } else {
+      if (elapsed - last_print_ < 15.0) return;
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+    last_print_ = elapsed;
+  }
+
+  bool terminal_;
+  bool active_ = false;
+  std::string name_, last_line_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double last_print_ = -1e9;
+  double rate_ = 0.0;
+};
+
+/// Fraction of a compression from phi0 to phi1 done at phi, in linear strain (the container
+/// shrinks by a fixed strain per step, so this is about proportional to the steps).
+inline double compression_done(double phi0, double phi1, double phi) {
+  if (!(phi1 > phi0) || !(phi > 0.0)) return -1.0;
+  return std::clamp(std::log(phi / phi0) / std::log(phi1 / phi0), 0.0, 0.99);
+}
+
+// ---- run outputs --------------------------------------------------------------------------
+
+/// A VTK time series of a run (vtk/`name`.pvd and vtk/`name`_NNNNNN.vtp), written at a stage's
+/// progress reports when its estimated fraction done passes k / frames_per_stage.
+template <grainpack::Shape... Ws>
+class FrameWriter {
+ public:
+  FrameWriter(const std::filesystem::path& dir, const std::string& name, std::size_t frames_per_stage,
+              grainpack::VtkOptions options = {})
+      : series_(dir / "vtk", name, options), per_stage_(frames_per_stage) {}
+
+  /// Starts a stage: the next frame is due at 1 / frames_per_stage.
+  void stage() { next_ = 1; }
+
+  /// Writes a frame if `done` (the stage's fraction) has passed the next mark.
+  void at(const grainpack::World<Ws...>& world, double done) {
+    if (per_stage_ == 0 || done < 0.0) return;
+    if (done * static_cast<double>(per_stage_) + 1e-12 >= static_cast<double>(next_)) {
+      write(world);
+      while (done * static_cast<double>(per_stage_) + 1e-12 >= static_cast<double>(next_)) ++next_;
+    }
+  }
+
+  /// Writes a frame now (skipped if the World's time has not advanced since the last one).
+  void write(const grainpack::World<Ws...>& world) {
+    const double t = world.time();
+    if (last_time_ && !(t > *last_time_)) return;
+    series_.write(world, t);
+    last_time_ = t;
+  }
+
+  std::filesystem::path collection() const { return series_.collection(); }
+  std::size_t size() const { return series_.size(); }
+
+ private:
+  grainpack::VtkSeries<Ws...> series_;
+  std::size_t per_stage_;
+  std::size_t next_ = 1;
+  std::optional<double> last_time_;
+};
+
+/// The progress reports of a run, as history.csv (stage, step, time, packing fraction, kinetic
+/// energy, largest overlap, wall-clock seconds).
+class History {
+ public:
+  void add(std::string_view stage, const grainpack::Progress& p, double wall_seconds) {
+    rows_.push_back(format("%.*s,%.*s,%zu,%.9g,%.9g,%.6g,%.6g,%.3f", static_cast<int>(stage.size()), stage.data(),
+                           static_cast<int>(p.phase.size()), p.phase.data(), p.step, p.time, p.packing_fraction,
+                           p.kinetic_energy, p.max_overlap, wall_seconds));
+  }
+  void write(const std::filesystem::path& dir) const {
+    const auto file = open_output(dir, "history.csv");
+    std::fprintf(file.get(),
+                 "stage,phase,step,time_s,packing_fraction,kinetic_energy_J,max_overlap_relative,wall_s\n");
+    for (const std::string& row : rows_) std::fprintf(file.get(), "%s\n", row.c_str());
+  }
+
+ private:
+  std::vector<std::string> rows_;
+};
+
+/// The short summary table of a run: quantity, value, reference (literature or target).
+class Summary {
+ public:
+  explicit Summary(std::string title) : title_(std::move(title)) {}
+  void add(std::string quantity, std::string value, std::string reference = "") {
+    rows_.push_back({std::move(quantity), std::move(value), std::move(reference)});
+  }
+  /// Prints the table on stdout and writes summary.txt (the same table) and summary.csv.
+  void write(const std::filesystem::path& dir) const {
+    std::size_t w0 = 8, w1 = 5;
+    for (const Row& r : rows_) w0 = std::max(w0, r.quantity.size()), w1 = std::max(w1, r.value.size());
+    std::string text = title_ + "\n";
+    const auto line = [&](const std::string& a, const std::string& b, const std::string& c) {
+      std::string l = a;
+      l.resize(w0 + 2, ' ');
+      std::string v = b;
+      v.resize(w1 + 2, ' ');
+      text += "  " + l + v + c + "\n";
+    };
+    line("quantity", "value", "reference");
+    line(std::string(w0, '-'), std::string(w1, '-'), "---------");
+    for (const Row& r : rows_) line(r.quantity, r.value, r.reference);
+    std::printf("\n%s", text.c_str());
+    std::fflush(stdout);
+    const auto txt = open_output(dir, "summary.txt");
+    std::fprintf(txt.get(), "%s", text.c_str());
+    const auto csv = open_output(dir, "summary.csv");
+    std::fprintf(csv.get(), "quantity,value,reference\n");
+    const auto quoted = [](const std::string& s) {
+      std::string q = "\"";
+      for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    };
+    for (const Row& r : rows_) {
+      std::fprintf(csv.get(), "%s,%s,%s\n", quoted(r.quantity).c_str(), quoted(r.value).c_str(),
+                   quoted(r.reference).c_str());
+    }
+  }
+
+ private:
+  struct Row {
+    std::string quantity, value, reference;
+  };
+  std::string title_;
+  std::vector<Row> rows_;
+};
+
+/// The container as the axis-aligned box the analysis functions take.
+inline Eigen::AlignedBox3d box_of(const grainpack::Container& c) { return Eigen::AlignedBox3d(c.lower, c.upper); }
+
+/// Writes `name`.csv (particle list, lengths in `unit` = metres x scale) and `name`.vtp.
+template <grainpack::Shape... Ws>
+void write_structure(const std::filesystem::path& dir, const std::string& name, const grainpack::World<Ws...>& world,
+                     const std::string& unit, double scale, grainpack::MeshOptions mesh = {}) {
+  grainpack::CsvOptions csv;
+  csv.length_unit = unit;
+  csv.length_scale = scale;
+  grainpack::write_particle_csv(dir / (name + ".csv"), world, csv);
+  grainpack::write_vtp(dir / (name + ".vtp"), world, grainpack::VtkOptions{.mesh = mesh});
+}
+
+/// The packing fraction profile from the container's floor (lower z wall) in slabs of
+/// `thickness`, written as profile.csv (distance in `unit`); returns it.
+template <grainpack::Shape... Ws>
+grainpack::PackingProfile write_wall_profile(const std::filesystem::path& dir, const grainpack::World<Ws...>& world,
+                                             const grainpack::Container& container, double thickness,
+                                             const std::string& unit, double scale) {
+  const grainpack::PackingProfile profile =
+      grainpack::packing_profile(world, box_of(container), 2, grainpack::BoxFace::lower, thickness);
+  const auto file = open_output(dir, "profile.csv");
+  std::fprintf(file.get(), "distance_from_floor_%s,packing_fraction\n", unit.c_str());
+  for (std::size_t k = 0; k < profile.fraction.size(); ++k) {
+    std::fprintf(file.get(), "%.6g,%.6f\n", profile.distance[k] * scale, profile.fraction[k]);
+  }
+  return profile;
+}
+
+/// The section of the structure by `plane` inside `container` as outlines for gnuplot
+/// (`name`: one block per particle, "u v" in `unit` = metres x scale, blocks separated by a
+/// blank line; the container's outline first, as block 0), the same polygons that
+/// write_section_svg draws. Returns the number of particle outlines.
+template <grainpack::Shape... Ws>
+std::size_t write_section_outlines(const std::filesystem::path& dir, const std::string& name,
+                                   const grainpack::World<Ws...>& world, const grainpack::SectionPlane& plane,
+                                   const grainpack::Container& container, double scale) {
+  const Eigen::AlignedBox3d box = box_of(container);
+  const std::vector<grainpack::Vec2> window = grainpack::box_section(box, plane);
+  const grainpack::PlaneFrame frame = grainpack::plane_frame(plane);
+  const auto file = open_output(dir, name);
+  const auto block = [&](const std::vector<grainpack::Vec2>& polygon) {
+    for (const auto& p : polygon) std::fprintf(file.get(), "%.6g %.6g\n", p.x() * scale, p.y() * scale);
+    std::fprintf(file.get(), "%.6g %.6g\n\n", polygon[0].x() * scale, polygon[0].y() * scale);
+  };
+  block(window);
+  std::size_t count = 0;
+  const auto view = grainpack::structure_of(world);
+  view.for_each_particle([&](const auto& shape, const grainpack::ParticleRecord& r) {
+    const double radius = shape.bounding_radius();
+    grainpack::for_each_periodic_image(view.domain(), r.pose.position, radius, box, [&](const grainpack::Vec3& shift) {
+      const grainpack::Pose pose{r.pose.position + shift, r.pose.orientation};
+      if (!(std::abs(frame.signed_distance(pose.position)) < radius)) return;
+      const auto cut = grainpack::clipped_section(shape, pose, plane, window);
+      if (!cut || cut->outline.size() < 3) return;
+      block(cut->outline);
+      ++count;
+    });
+  });
+  return count;
+}
+
+// ---- compaction that survives a blow-up -----------------------------------------------------
+
+/// Outcome of compact_guarded.
+struct GuardedCompaction {
+  grainpack::CompactionResult result;
+  bool blew_up = false;             ///< the World threw a blow-up
+  std::string blow_up_message;      ///< its message
+  double blow_up_fraction = 0.0;    ///< packing fraction of the container when it happened
+  double fallback_fraction = 0.0;   ///< of the last good state the run fell back to
+  bool fallback_relaxed = false;    ///< that state was then relaxed at its packing fraction
+};
+
+inline std::string status_text(grainpack::CompactionStatus s) {
+  switch (s) {
+    case grainpack::CompactionStatus::running: return "running";
+    case grainpack::CompactionStatus::reached_target: return "reached target";
+    case grainpack::CompactionStatus::jammed: return "jammed";
+    case grainpack::CompactionStatus::max_steps: return "max steps";
+    case grainpack::CompactionStatus::stopped: return "stopped";
+  }
+  return "?";
+}
+
+/// compact() in pieces of `snapshot_steps`, keeping a copy of the World and the protocol state
+/// after each piece. If the World throws a blow-up (std::runtime_error "... blow-up ...", as
+/// the polytope contact currently does near phi 0.52-0.58), the World goes back to the last
+/// copy, which is relaxed at its packing fraction (a compaction whose target is where it
+/// stands); if that blows up too, the unrelaxed copy is the result. Any other error propagates.
+template <grainpack::Shape... Ws>
+GuardedCompaction compact_guarded(grainpack::World<Ws...>& world, const grainpack::Container& container,
+                                  const grainpack::CompactionOptions& options, std::size_t snapshot_steps = 1000) {
+  using namespace grainpack;
+  GuardedCompaction out;
+  Compaction<Ws...> compaction(world, container, options);
+  World<Ws...> good = world;
+  CompactionState good_state = compaction.state();
+  const auto is_blow_up = [](const std::runtime_error& e) {
+    return std::string_view(e.what()).find("blow-up") != std::string_view::npos;
+  };
+  const auto result_of = [&](const CompactionState& state, CompactionStatus status) {
+    CompactionResult r;
+    r.status = status;
+    r.steps = state.steps;
+    r.time = world.time();
+    r.packing_fraction = state.solid_volume / state.container.volume();
+    r.container = state.container;
+    r.kinetic_energy = world.kinetic_energy();
+    r.elastic_energy = world.elastic_energy();
+    r.overlaps = world.overlap_statistics();
+    r.pauses = state.pauses;
+    return r;
+  };
+  try {
+    for (;;) {
+      out.result = compaction.run(snapshot_steps);
+      if (out.result.status != CompactionStatus::running) return out;
+      good = world;
+      good_state = compaction.state();
+    }
+  } catch (const std::runtime_error& e) {
+    if (!is_blow_up(e)) throw;
+    out.blew_up = true;
+    out.blow_up_message = e.what();
+    out.blow_up_fraction = compaction.state().solid_volume / compaction.state().container.volume();
+  }
+  world = good;
+  out.fallback_fraction = good_state.solid_volume / good_state.container.volume();
+  try {
+    CompactionOptions relax = options;
+    relax.target_packing_fraction = out.fallback_fraction;
+    Compaction<Ws...> relaxation(world, good_state.container, relax);
+    out.result = relaxation.run();
+    out.result.steps += good_state.steps;
+    out.result.pauses += good_state.pauses;
+    out.fallback_relaxed = true;
+  } catch (const std::runtime_error& e) {
+    if (!is_blow_up(e)) throw;
+    world = good;
+    out.result = result_of(good_state, CompactionStatus::stopped);
+  }
+  return out;
+}
+
+// ---- the loose-then-compacted protocol of pack_cement, pack_crushed_rock and pack_gravel ----
+
+/// What insert_and_compact did.
+struct CompactionRun {
+  grainpack::Container loose_box;
+  grainpack::InsertionResult insertion;
+  double loose_fraction = 0.0;
+  GuardedCompaction compaction;
+  std::size_t frames = 0;  ///< VTK frames written
+  double insertion_seconds = 0.0, compaction_seconds = 0.0;
+};
+
+/// Random insertion of `particles` into a walled cube sized for packing fraction `loose` (the
+/// loose structure: loose.csv, loose.vtp), then compact_guarded in it with `options` (progress
+/// bar, history and the VTK series vtk/compaction.pvd added here). Lengths in the files are in
+/// `unit` = metres x scale. A blow-up is reported on stderr.
+template <grainpack::Shape S>
+CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpack::SampledParticle<S>> particles,
+                                 grainpack::Rng& rng, double loose, grainpack::CompactionOptions options,
+                                 const RunOptions& run, ProgressBar& bar, History& history, const std::string& unit,
+                                 double scale, const grainpack::MeshOptions& mesh = {}) {
+  using namespace grainpack;
+  if (!(loose > 0.0 && loose <= 0.35)) throw std::invalid_argument(format("--loose %g: allowed (0, 0.35]", loose));
+  CompactionRun out;
+  double solid = 0.0;
+  for (const auto& p : particles) solid += p.volume;
+  out.loose_box = Container{Vec3::Zero(), Vec3::Constant(std::cbrt(solid / loose))};
+  world.add_walls(container_walls(out.loose_box));
+
+  InsertionOptions insertion;
+  insertion.progress.interval_steps = std::max<std::size_t>(1, particles.size() / 100);
+  insertion.progress.callback = bar.stage("insertion", {}, [&](const Progress& p) {
+    history.add("insertion", p, bar.seconds());
+  });
+  out.insertion = insert_random(world, out.loose_box, std::move(particles), rng, insertion);
+  out.insertion_seconds = bar.seconds();
+  bar.finish();
+  out.loose_fraction = container_packing_fraction(world, out.loose_box);
+  write_structure(run.out, "loose", world, unit, scale, mesh);
+
+  FrameWriter<S> frames(run.out, "compaction", run.frames, VtkOptions{.mesh = mesh});
+  frames.write(world);
+  frames.stage();
+  // For the bar and the frames: jamming is expected near 0.64 (no target).
+  const double goal = options.target_packing_fraction > 0.0 ? options.target_packing_fraction : 0.64;
+  const double start = out.loose_fraction;
+  options.progress.callback = bar.stage(
+      "compaction", [&](const Progress& p) { return compression_done(start, goal, p.packing_fraction); },
+      [&](const Progress& p) {
+        history.add("compaction", p, bar.seconds());
+        frames.at(world, compression_done(start, goal, p.packing_fraction));
+      });
+  out.compaction = compact_guarded(world, out.loose_box, options);
+  out.compaction_seconds = bar.seconds();
+  bar.finish();
+  frames.write(world);
+  out.frames = frames.size();
+  const GuardedCompaction& c = out.compaction;
+  if (c.blew_up) {
+    std::fprintf(stderr,
+                 "the compaction BLEW UP at packing fraction %.4f:\n  %s\n"
+                 "  Fell back to the last good state, packing fraction %.4f, %s.\n"
+                 "  Use --target below %.2f for a clean run.\n",
+                 c.blow_up_fraction, c.blow_up_message.c_str(), c.fallback_fraction,
+                 c.fallback_relaxed ? "relaxed there" : "not relaxed (the relaxation blew up too)",
+                 c.blow_up_fraction);
+  }
+  return out;
+}
+
+/// The analysis of a compacted structure in a walled box that the examples share.
+struct DenseAnalysis {
+  double margin = 0.0;         ///< of the bulk window from every wall, m
+  double bulk_fraction = 0.0;  ///< packing fraction of the bulk window
+  grainpack::SectionImageSummary section;       ///< the plane z = centre (section.svg)
+  double inside_fraction = 0.0;  ///< exact solid volume inside the box (clipped) / box volume
+  grainpack::SectionFractionEstimate sections;  ///< random z-sections of the whole box
+  grainpack::CoordinationStatistics coordination;
+  grainpack::PackingProfile profile;  ///< from the floor
+};
+
+/// Bulk packing fraction `margin` from the walls (capped at 0.3 of the box), the section
+/// z = centre as section.svg and section.dat, 200 random z-sections (Delesse), coordination from
+/// the World's contacts, the floor profile in slabs of `slab` (profile.csv), and the structure
+/// (dense.csv, dense.vtp).
+template <grainpack::Shape S>
+DenseAnalysis analyse_dense(const grainpack::World<S>& world, const grainpack::Container& box, double margin,
+                            double slab, const RunOptions& run, const std::string& unit, double scale,
+                            grainpack::SvgOptions svg = {}, const grainpack::MeshOptions& mesh = {}) {
+  using namespace grainpack;
+  DenseAnalysis out;
+  const Eigen::AlignedBox3d region = box_of(box);
+  out.margin = std::min(margin, 0.3 * box.extent().minCoeff());
+  out.bulk_fraction = bulk_packing_fraction(world, region, out.margin);
+  const SectionPlane plane{box.centre(), Vec3::UnitZ()};
+  svg.length_unit = unit;
+  svg.length_scale = scale;
+  out.section = write_section_svg(run.out / "section.svg", world, plane, region, svg);
+  write_section_outlines(run.out, "section.dat", world, plane, box, scale);
+  Rng rng(run.seed + 1);
+  out.inside_fraction = packing_fraction(world, region);
+  out.sections = random_section_fractions(world, region, Vec3::UnitZ(), 200, rng);
+  out.coordination = coordination_statistics(world, world.contacts());
+  out.profile = write_wall_profile(run.out, world, box, slab, unit, scale);
+  write_structure(run.out, "dense", world, unit, scale, mesh);
+  return out;
+}
+
+/// The summary rows of insert_and_compact and analyse_dense; `literature` is the reference
+/// for the compacted packing fraction.
+inline void add_compaction_rows(Summary& summary, const CompactionRun& run, const DenseAnalysis& dense,
+                                const grainpack::CompactionOptions& options, const std::string& unit, double scale,
+                                const std::string& literature) {
+  const grainpack::CompactionResult& r = run.compaction.result;
+  const GuardedCompaction& c = run.compaction;
+  summary.add("particles placed", format("%zu of %zu", run.insertion.placed, run.insertion.requested));
+  summary.add("loose packing fraction (random insertion)", format("%.4f", run.loose_fraction),
+              "set by --loose; random sequential addition saturates near 0.38 (spheres)");
+  std::string status = status_text(r.status);
+  if (c.blew_up) {
+    status = format("BLOW-UP at %.4f, fell back to %.4f%s", c.blow_up_fraction, c.fallback_fraction,
+                    c.fallback_relaxed ? " (relaxed)" : "");
+  }
+  summary.add("compaction", status,
+              options.target_packing_fraction > 0.0 ? format("--target %.3f", options.target_packing_fraction)
+                                                    : std::string("until jammed (--target 0)"));
+  summary.add("compacted packing fraction (box)", format("%.4f", r.packing_fraction), literature);
+  summary.add(format("compacted packing fraction (bulk, %.3g %s from walls)", dense.margin * scale, unit.c_str()),
+              format("%.4f", dense.bulk_fraction), "no wall zone");
+  summary.add("section z = centre: area fraction",
+              format("%.4f (%zu cut)", dense.section.area_fraction, dense.section.particles_cut),
+              "= volume fraction on average (Delesse)");
+  summary.add("200 random z-sections: mean area fraction",
+              format("%.4f +- %.4f", dense.sections.mean, dense.sections.standard_error),
+              format("volume fraction inside the walls %.4f", dense.inside_fraction));
+  summary.add("floor profile: first slab / peak",
+              format("%.3f / %.3f", dense.profile.fraction.front(),
+                     *std::max_element(dense.profile.fraction.begin(), dense.profile.fraction.end())),
+              "spheres: 0 at the wall, peak at one radius (Desmond & Weeks 2009)");
+  summary.add("mean coordination (with walls)",
+              format("%.2f (%.2f), %zu rattlers", dense.coordination.mean, dense.coordination.mean_with_walls,
+                     dense.coordination.rattlers));
+  summary.add("largest / mean overlap", format("%.3f%% / %.3f%%", 100.0 * r.overlaps.max_relative,
+                                               100.0 * r.overlaps.mean_relative),
+              format("limit %.2f%% of the radius", 100.0 * options.overlap_limit));
+  summary.add("compaction steps / pauses", format("%zu / %zu", r.steps, r.pauses));
+  summary.add("wall time: insertion / compaction",
+              format("%.1f s / %.1f s", run.insertion_seconds, run.compaction_seconds));
+}
+
+}  // namespace examples
