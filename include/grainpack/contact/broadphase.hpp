@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -119,13 +120,23 @@ class HierarchicalGrid {
     std::vector<Eigen::Vector4d> packed; // centre and radius of members, same order
   };
 
+  // The difference of logarithms, not the log of the ratio, which overflows for radii 1e300
+  // apart; capped so that the conversion to int is defined (2^60 size ratios have no use).
   static int level_of(double radius, double r_min) {
-    return std::max(0, static_cast<int>(std::floor(std::log2(radius / r_min))));
+    const double octaves = std::floor(std::log2(radius) - std::log2(r_min));
+    if (!(octaves > 0.0)) return 0;
+    return octaves < 60.0 ? static_cast<int>(octaves) : 60;
   }
 
   void build_levels(std::span<const Vec3> centres, std::span<const double> radii,
                     const BroadphaseDomain& domain, const Vec3& lo, const Vec3& hi, double r_min) {
     const std::size_t count = centres.size();
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(hi[a] - lo[a])) {  // the cell sizing below would never end
+        throw std::invalid_argument("HierarchicalGrid: the centres span more than the double range along axis " +
+                                    std::to_string(a));
+      }
+    }
     level_index_.resize(count);
     int top = 0;
     for (std::size_t i = 0; i < count; ++i) {
