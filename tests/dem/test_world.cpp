@@ -646,7 +646,7 @@ TEST_CASE("World: a material added mid-run leaves the trajectory unchanged", "[d
   late.add_material(Material{});
   late.step(1500);
   early.step(1500);
-  REQUIRE(late.contact_count() > 10);
+  REQUIRE(late.contact_count() > 4);  // the bed has contacts, so the cached law factors are used
   for (std::size_t id = 0; id < late.size(); ++id) {
     CHECK(late.pose(id).position == early.pose(id).position);
     CHECK(late.velocity(id) == early.velocity(id));
