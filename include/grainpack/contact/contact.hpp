@@ -39,7 +39,12 @@ namespace detail {
 /// degree incline with mu = 0.5 crept at 6 mm/s); squared weights settle it (tests/dem
 /// test_world, incline). Higher powers approach the deepest vertex, the force point that
 /// matches a potential of the depth, but move faster across near-ties.
-inline double contact_patch_weight(double below) { return below * below; }
+/// `deepest` (>= below) is the largest depth in the patch: weights relative to it stay in
+/// (0, 1], so that neither huge nor tiny coordinates overflow or underflow the sums.
+inline double contact_patch_weight(double below, double deepest) {
+  const double relative = below / deepest;
+  return relative * relative;
+}
 
 }  // namespace detail
 

@@ -341,17 +341,21 @@ Vec3 polytope_contact_point_local(const A& a, const B& b, const Mat3& r, const V
     std::copy_n(clipped.begin(), kept, polygon.begin());
     count = kept;
   }
+  double deepest = 0.0;
+  for (std::size_t j = 0; j < count; ++j) {
+    deepest = std::max(deepest, reference_offset - reference_normal.dot(polygon[j]));
+  }
   Vec3 weighted = Vec3::Zero();
   double weight = 0.0;
   for (std::size_t j = 0; j < count; ++j) {
     const double below = reference_offset - reference_normal.dot(polygon[j]);
     if (below > 0.0) {
-      const double w = contact_patch_weight(below);
+      const double w = contact_patch_weight(below, deepest);
       weighted += w * (polygon[j] + 0.5 * below * reference_normal);
       weight += w;
     }
   }
-  if (weight > 0.0) return weighted / weight;
+  if (weight > 0.0 && weighted.allFinite()) return weighted / weight;
   // No incident point inside the reference prism (a vertex or an edge grazing the face's rim):
   // midway between the deepest vertices.
   Vec3 deepest_a = vertex_a(0), deepest_b = vertex_b(0);
