@@ -32,7 +32,7 @@ using PackingWorld = World<Sphere, ConvexPolyhedron>;
 /// of the physics or of the random draws (contact law, integrator, insertion, compaction, the
 /// generator's use); a refactoring must keep the bits. To regenerate, run this test
 /// (ctest --test-dir build -R Determinism --output-on-failure) and copy the "state hash" it prints.
-constexpr std::uint64_t stored_hash = 0x11bf41bb716c7f2bull;
+constexpr std::uint64_t stored_hash = 0x5800c9109fed85caull;
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo; the IETF draft's offset basis and prime), over raw bytes.
 class Fnv1a64 {
