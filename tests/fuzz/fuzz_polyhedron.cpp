@@ -309,10 +309,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (intact_expected && ok) {
     // The volume sums signed tetrahedra of size R^3, so a thin body (V << R^3) carries their
-    // rounding, about 1e-16 R^3 per face: that, not V, sets the scale of the agreement.
+    // rounding, about 1e-16 R^3 per face: that, not V, sets the scale of the agreement. Moving
+    // the vertices back to a far-off input frame rounds each by up to an ulp of that frame,
+    // which changes the volume by up to S times as much.
     const double r = p.bounding_radius();
+    const double frame_rounding = 4e-16 * (r + p.centroid_offset().norm());
     GRAINPACK_FUZZ_REQUIRE(std::abs(again.back().volume() - p.volume()) <=
-                           1e-12 * p.volume() + 1e-14 * static_cast<double>(p.faces().size()) * r * r * r);
+                           1e-12 * p.volume() + 1e-14 * static_cast<double>(p.faces().size()) * r * r * r +
+                               p.surface_area() * frame_rounding);
   }
   if (ok) {
     const ConvexPolyhedron& q = again.back();

@@ -87,8 +87,13 @@ class ConvexPolyhedron {
   /// Above this vertex count, support() climbs the vertex graph instead of scanning.
   static constexpr std::size_t hill_climbing_threshold = 32;
   /// Tolerance of the validation, relative to the size of the polyhedron (largest distance of a
-  /// vertex from the vertex mean): planarity, convexity, and flatness of point sets.
+  /// vertex from the vertex mean): planarity, convexity, and flatness of point sets. Vertices
+  /// given far from the origin get the rounding of their coordinates on top (coordinate_slack).
   static constexpr double relative_tolerance = 1e-9;
+  /// Added to the validation tolerance, in units of the largest vertex coordinate: a body of
+  /// size L placed at distance D cannot be planar to better than the rounding of D, and that
+  /// rounding exceeds 1e-9 L once D > 1e6 L or so.
+  static constexpr double coordinate_slack = 4.0 * std::numeric_limits<double>::epsilon();
 
   /// Convex hull of `points` (qhull, coplanar facets merged into polygons; interior and
   /// duplicated points are ignored). Throws std::invalid_argument for fewer than 4 points, a
@@ -136,9 +141,9 @@ class ConvexPolyhedron {
   /// The vertices are translated so that the centroid is the origin; see centroid_offset().
   ConvexPolyhedron(std::vector<Vec3> vertices, std::vector<std::vector<int>> faces)
       : vertices_(std::move(vertices)), faces_(std::move(faces)) {
-    validate();
+    const double tolerance = validate();
     build(Vec3::Zero());
-    validate_face_planes();
+    validate_face_planes(tolerance);
   }
 
   /// Farthest vertex in direction d; finite for every d (a vertex for d == 0 or non-finite d).
@@ -250,7 +255,8 @@ class ConvexPolyhedron {
     return sum;
   }
 
-  void validate() const {
+  // Returns the length tolerance it validated to.
+  double validate() const {
     constexpr std::string_view where = "ConvexPolyhedron";
     const std::size_t n = vertices_.size();
     if (n < 4) {
@@ -273,7 +279,9 @@ class ConvexPolyhedron {
       detail::throw_invalid(where, "size (largest vertex distance from the vertex mean)", scale,
                             "[1e-50, 1e50]");
     }
-    const double tolerance = relative_tolerance * scale;
+    double largest_coordinate = 0.0;
+    for (const Vec3& v : vertices_) largest_coordinate = std::max(largest_coordinate, v.cwiseAbs().maxCoeff());
+    const double tolerance = relative_tolerance * scale + coordinate_slack * largest_coordinate;
 
     std::vector<std::pair<int, int>> directed_edges;
     std::vector<bool> used(n, false);
@@ -338,11 +346,14 @@ class ConvexPolyhedron {
         detail::throw_invalid(where, face_name() + " has zero area");
       }
       const Vec3 normal = area_vector.normalized();
+      // Heights from the face's first vertex: dot products with far-off coordinates would add
+      // their own rounding.
+      const Vec3& origin = vertices_[static_cast<std::size_t>(face[0])];
       double offset = 0.0;
-      for (const int i : face) offset += normal.dot(vertices_[static_cast<std::size_t>(i)]);
+      for (const int i : face) offset += normal.dot(vertices_[static_cast<std::size_t>(i)] - origin);
       offset /= static_cast<double>(face.size());
       for (const int i : face) {
-        const double distance = normal.dot(vertices_[static_cast<std::size_t>(i)]) - offset;
+        const double distance = normal.dot(vertices_[static_cast<std::size_t>(i)] - origin) - offset;
         if (!(std::abs(distance) <= tolerance)) {
           detail::throw_invalid(where, face_name() + " is not planar: vertex " + std::to_string(i) +
                                            " is " + detail::to_text(distance) +
@@ -361,7 +372,7 @@ class ConvexPolyhedron {
         }
       }
       for (std::size_t j = 0; j < n; ++j) {
-        const double height = normal.dot(vertices_[j]) - offset;
+        const double height = normal.dot(vertices_[j] - origin) - offset;
         if (!(height <= tolerance)) {
           detail::throw_invalid(where, "not convex: vertex " + std::to_string(j) + " lies " +
                                            detail::to_text(height) + " outside the plane of " +
@@ -387,15 +398,15 @@ class ConvexPolyhedron {
                             "> " + detail::to_text(relative_tolerance) +
                                 " x size^3 (faces counter-clockwise seen from outside)");
     }
+    return tolerance;
   }
 
   // The stored planes (recomputed in the body frame by build()) must hold the faces and the
   // solid to the same tolerance as validate()'s. They can differ only for a sliver face, whose
   // vertices are nearly collinear: its normal is then ill-conditioned (an error of about
   // 1e-16 L^2 / area radians), and no plane through it is reliable.
-  void validate_face_planes() const {
+  void validate_face_planes(double tolerance) const {
     constexpr std::string_view where = "ConvexPolyhedron";
-    const double tolerance = relative_tolerance * size_scale();
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       const Vec3& normal = face_normals_[f];
       const double offset = face_offsets_[f];
