@@ -35,10 +35,8 @@ int main(int argc, char** argv) {
                                "walled box and compacted concurrently (He et al. 2015, Figures 6b and 7a)");
     examples::add_run_options(line, run, 10000);
     examples::add_compaction_options(line, settings);
-    if (!line.parse(argc, argv)) return 0;
-    if (run.large && !line.given("--count")) run.count = 10000;
+    if (!examples::parse_run_options(line, argc, argv, run)) return 0;
     examples::settle_compaction_options(line, settings);
-    std::filesystem::create_directories(run.out);
     const auto wall_start = std::chrono::steady_clock::now();
     using examples::format;
     constexpr double um = 1e-6;
@@ -74,7 +72,7 @@ int main(int argc, char** argv) {
     const CompactionOptions compaction = settings.options();
     const examples::CompactionRun packed = examples::insert_and_compact(
         world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "um", 1e6);
-    const CompactionResult& r = packed.compaction.result;
+    const CompactionResult& r = packed.compaction;
 
     // A section like Figure 7(a): grey grains on a light ground (the scale bar is black).
     SvgOptions svg;

@@ -39,10 +39,8 @@ int main(int argc, char** argv) {
     line.option("--dmin", d_min, "smallest sieve size, mm");
     line.option("--dmax", d_max, "largest sieve size, mm");
     line.option("--q", q, "Fuller exponent: volume passing (d / dmax)^q");
-    if (!line.parse(argc, argv)) return 0;
+    if (!examples::parse_run_options(line, argc, argv, run)) return 0;
     examples::settle_compaction_options(line, settings);
-    if (run.large && !line.given("--count")) run.count = 5000;
-    std::filesystem::create_directories(run.out);
     const auto wall_start = std::chrono::steady_clock::now();
     using examples::format;
 
@@ -89,7 +87,7 @@ int main(int argc, char** argv) {
     const CompactionOptions compaction = settings.options();
     const examples::CompactionRun packed = examples::insert_and_compact(
         world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "mm", 1e3);
-    const Container& box = packed.compaction.result.container;
+    const Container& box = packed.compaction.container;
     const examples::DenseAnalysis dense =
         examples::analyse_dense(world, box, d_max * mm, 0.1 * d_min * mm, run, "mm", 1e3);
     history.write(run.out);

@@ -47,10 +47,8 @@ int main(int argc, char** argv) {
     line.option("--flatness-min", spec.flatness_min, "smallest flatness c/b");
     line.option("--band-min", band_min, "smallest a' of a grain (IN/AZ band, Table 1: AZ 5.95); 0: no band");
     line.option("--band-max", band_max, "largest a' of a grain (Table 1: IN 6.06)");
-    if (!line.parse(argc, argv)) return 0;
+    if (!examples::parse_run_options(line, argc, argv, run)) return 0;
     examples::settle_compaction_options(line, settings);
-    if (run.large && !line.given("--count")) run.count = 5000;
-    std::filesystem::create_directories(run.out);
     const auto wall_start = std::chrono::steady_clock::now();
     using examples::format;
 
@@ -119,7 +117,7 @@ int main(int argc, char** argv) {
     const MeshOptions coarse{.relative_element_size = 0.6};  // VTK: about 130 triangles a grain
     const examples::CompactionRun packed = examples::insert_and_compact(
         world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "mm", 1e3, coarse);
-    const Container& box = packed.compaction.result.container;
+    const Container& box = packed.compaction.container;
     SvgOptions svg;
     svg.particle_fill = "#c8a878";
     const examples::DenseAnalysis dense =

@@ -38,9 +38,7 @@ int main(int argc, char** argv) {
                                "frictionless until jammed, against the literature");
     examples::add_run_options(line, run, 10000);
     line.option("--strain", strain, "linear contraction of the box per compaction step");
-    if (!line.parse(argc, argv)) return 0;
-    if (run.large && !line.given("--count")) run.count = 10000;
-    std::filesystem::create_directories(run.out);
+    if (!examples::parse_run_options(line, argc, argv, run)) return 0;
     const auto wall_start = std::chrono::steady_clock::now();
     const double d = 1e-3;  // diameter, m
     const Grading one_size = uniform_by_volume(d, d * (1.0 + 1e-9));

@@ -2,8 +2,8 @@
 // grainpack: realistic particle shapes and dense random packing for concrete technology.
 // What the packing examples (examples/pack_*.cpp) share: command-line options, a progress bar
 // on stderr with rate and ETA, the VTK time series and history of a run, the standard structure
-// outputs (CSV particle list, final .vtp, wall profile) and the summary table, and a compaction
-// that survives a World blow-up by falling back to the last good state.
+// outputs (CSV particle list, final .vtp, wall profile), the summary table and the
+// loose-then-compacted protocol with its analysis.
 #pragma once
 
 #include <unistd.h>
@@ -176,9 +176,11 @@ struct RunOptions {
   std::filesystem::path out;
   bool large = false;
   std::size_t frames = 12;  ///< VTK frames per stage of the run (0: final state only)
+  std::size_t large_count = 0;  ///< --count of the --large run
 };
 
 inline void add_run_options(CommandLine& line, RunOptions& run, std::size_t large_count) {
+  run.large_count = large_count;
   line.option("--count", run.count, "number of particles");
   line.option("--seed", run.seed, "random seed (every random choice follows from it)");
   line.option("--out", run.out, "output directory (created)");
@@ -215,6 +217,15 @@ inline void add_compaction_options(CommandLine& line, CompactionSettings& s) {
 /// unless --relax-steps was given.
 inline void settle_compaction_options(const CommandLine& line, CompactionSettings& s) {
   if (s.target == 0.0 && !line.given("--relax-steps")) s.relax_steps = grainpack::CompactionOptions{}.max_relaxation_steps;
+}
+
+/// Parses the command line (false after --help), applies --large unless --count was given,
+/// and creates --out.
+inline bool parse_run_options(CommandLine& line, int argc, char** argv, RunOptions& run) {
+  if (!line.parse(argc, argv)) return false;
+  if (run.large && !line.given("--count")) run.count = run.large_count;
+  std::filesystem::create_directories(run.out);
+  return true;
 }
 
 /// Runs `body` and turns an exception into a message on stderr and exit code 1.
@@ -493,17 +504,7 @@ std::size_t write_section_outlines(const std::filesystem::path& dir, const std::
   return count;
 }
 
-// ---- compaction that survives a blow-up -----------------------------------------------------
-
-/// Outcome of compact_guarded.
-struct GuardedCompaction {
-  grainpack::CompactionResult result;
-  bool blew_up = false;             ///< the World threw a blow-up
-  std::string blow_up_message;      ///< its message
-  double blow_up_fraction = 0.0;    ///< packing fraction of the container when it happened
-  double fallback_fraction = 0.0;   ///< of the last good state the run fell back to
-  bool fallback_relaxed = false;    ///< that state was then relaxed at its packing fraction
-};
+// ---- compaction ------------------------------------------------------------------------------
 
 inline std::string status_text(grainpack::CompactionStatus s) {
   switch (s) {
@@ -516,66 +517,6 @@ inline std::string status_text(grainpack::CompactionStatus s) {
   return "?";
 }
 
-/// compact() in pieces of `snapshot_steps`, keeping a copy of the World and the protocol state
-/// after each piece. If the World throws a blow-up (std::runtime_error "... blow-up ...", as
-/// the polytope contact currently does near phi 0.52-0.58), the World goes back to the last
-/// copy, which is relaxed at its packing fraction (a compaction whose target is where it
-/// stands); if that blows up too, the unrelaxed copy is the result. Any other error propagates.
-template <grainpack::Shape... Ws>
-GuardedCompaction compact_guarded(grainpack::World<Ws...>& world, const grainpack::Container& container,
-                                  const grainpack::CompactionOptions& options, std::size_t snapshot_steps = 1000) {
-  using namespace grainpack;
-  GuardedCompaction out;
-  Compaction<Ws...> compaction(world, container, options);
-  World<Ws...> good = world;
-  CompactionState good_state = compaction.state();
-  const auto is_blow_up = [](const std::runtime_error& e) {
-    return std::string_view(e.what()).find("blow-up") != std::string_view::npos;
-  };
-  const auto result_of = [&](const CompactionState& state, CompactionStatus status) {
-    CompactionResult r;
-    r.status = status;
-    r.steps = state.steps;
-    r.time = world.time();
-    r.packing_fraction = state.solid_volume / state.container.volume();
-    r.container = state.container;
-    r.kinetic_energy = world.kinetic_energy();
-    r.elastic_energy = world.elastic_energy();
-    r.overlaps = world.overlap_statistics();
-    r.pauses = state.pauses;
-    return r;
-  };
-  try {
-    for (;;) {
-      out.result = compaction.run(snapshot_steps);
-      if (out.result.status != CompactionStatus::running) return out;
-      good = world;
-      good_state = compaction.state();
-    }
-  } catch (const std::runtime_error& e) {
-    if (!is_blow_up(e)) throw;
-    out.blew_up = true;
-    out.blow_up_message = e.what();
-    out.blow_up_fraction = compaction.state().solid_volume / compaction.state().container.volume();
-  }
-  world = good;
-  out.fallback_fraction = good_state.solid_volume / good_state.container.volume();
-  try {
-    CompactionOptions relax = options;
-    relax.target_packing_fraction = out.fallback_fraction;
-    Compaction<Ws...> relaxation(world, good_state.container, relax);
-    out.result = relaxation.run();
-    out.result.steps += good_state.steps;
-    out.result.pauses += good_state.pauses;
-    out.fallback_relaxed = true;
-  } catch (const std::runtime_error& e) {
-    if (!is_blow_up(e)) throw;
-    world = good;
-    out.result = result_of(good_state, CompactionStatus::stopped);
-  }
-  return out;
-}
-
 // ---- the loose-then-compacted protocol of pack_cement, pack_crushed_rock and pack_gravel ----
 
 /// What insert_and_compact did.
@@ -583,15 +524,15 @@ struct CompactionRun {
   grainpack::Container loose_box;
   grainpack::InsertionResult insertion;
   double loose_fraction = 0.0;
-  GuardedCompaction compaction;
+  grainpack::CompactionResult compaction;
   std::size_t frames = 0;  ///< VTK frames written
   double insertion_seconds = 0.0, compaction_seconds = 0.0;
 };
 
 /// Random insertion of `particles` into a walled cube sized for packing fraction `loose` (the
-/// loose structure: loose.csv, loose.vtp), then compact_guarded in it with `options` (progress
+/// loose structure: loose.csv, loose.vtp), then compact() in it with `options` (progress
 /// bar, history and the VTK series vtk/compaction.pvd added here). Lengths in the files are in
-/// `unit` = metres x scale. A blow-up is reported on stderr.
+/// `unit` = metres x scale.
 template <grainpack::Shape S>
 CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpack::SampledParticle<S>> particles,
                                  grainpack::Rng& rng, double loose, grainpack::CompactionOptions options,
@@ -628,21 +569,11 @@ CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpa
         history.add("compaction", p, bar.seconds());
         frames.at(world, compression_done(start, goal, p.packing_fraction));
       });
-  out.compaction = compact_guarded(world, out.loose_box, options);
+  out.compaction = compact(world, out.loose_box, options);
   out.compaction_seconds = bar.seconds();
   bar.finish();
   frames.write(world);
   out.frames = frames.size();
-  const GuardedCompaction& c = out.compaction;
-  if (c.blew_up) {
-    std::fprintf(stderr,
-                 "the compaction BLEW UP at packing fraction %.4f:\n  %s\n"
-                 "  Fell back to the last good state, packing fraction %.4f, %s.\n"
-                 "  Use --target below %.2f for a clean run.\n",
-                 c.blow_up_fraction, c.blow_up_message.c_str(), c.fallback_fraction,
-                 c.fallback_relaxed ? "relaxed there" : "not relaxed (the relaxation blew up too)",
-                 c.blow_up_fraction);
-  }
   return out;
 }
 
@@ -689,17 +620,11 @@ DenseAnalysis analyse_dense(const grainpack::World<S>& world, const grainpack::C
 inline void add_compaction_rows(Summary& summary, const CompactionRun& run, const DenseAnalysis& dense,
                                 const grainpack::CompactionOptions& options, const std::string& unit, double scale,
                                 const std::string& literature) {
-  const grainpack::CompactionResult& r = run.compaction.result;
-  const GuardedCompaction& c = run.compaction;
+  const grainpack::CompactionResult& r = run.compaction;
   summary.add("particles placed", format("%zu of %zu", run.insertion.placed, run.insertion.requested));
   summary.add("loose packing fraction (random insertion)", format("%.4f", run.loose_fraction),
               "set by --loose; random sequential addition saturates near 0.38 (spheres)");
-  std::string status = status_text(r.status);
-  if (c.blew_up) {
-    status = format("BLOW-UP at %.4f, fell back to %.4f%s", c.blow_up_fraction, c.fallback_fraction,
-                    c.fallback_relaxed ? " (relaxed)" : "");
-  }
-  summary.add("compaction", status,
+  summary.add("compaction", status_text(r.status),
               options.target_packing_fraction > 0.0 ? format("--target %.3f", options.target_packing_fraction)
                                                     : std::string("until jammed (--target 0)"));
   summary.add("compacted packing fraction (box)", format("%.4f", r.packing_fraction), literature);

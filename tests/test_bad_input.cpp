@@ -406,14 +406,15 @@ const std::vector<Row>& rows() {
 
 }  // namespace
 
-TEST_CASE("Bad input: every entry point throws invalid_argument naming value and range",
-          "[input]") {
-  for (const Row& row : rows()) {
+/// Every row's call throws an `Expected` whose message contains the row's fragment.
+template <class Expected>
+void check_rows_throw(const std::vector<Row>& table) {
+  for (const Row& row : table) {
     INFO(row.entry_point << ", " << row.input);
     bool threw = false;
     try {
       row.call();
-    } catch (const std::invalid_argument& error) {
+    } catch (const Expected& error) {
       threw = true;
       CHECK_THAT(std::string(error.what()), Catch::Contains(row.message));
     } catch (const std::exception& error) {
@@ -422,6 +423,11 @@ TEST_CASE("Bad input: every entry point throws invalid_argument naming value and
     }
     CHECK(threw);
   }
+}
+
+TEST_CASE("Bad input: every entry point throws invalid_argument naming value and range",
+          "[input]") {
+  check_rows_throw<std::invalid_argument>(rows());
 }
 
 /// A path in a directory that does not exist, so opening it fails for reading and writing.
@@ -451,20 +457,7 @@ const std::vector<Row>& file_rows() {
 
 TEST_CASE("Bad input: writers given bad paths and readers given missing files throw runtime_error naming the path",
           "[input][io]") {
-  for (const Row& row : file_rows()) {
-    INFO(row.entry_point << ", " << row.input);
-    bool threw = false;
-    try {
-      row.call();
-    } catch (const std::runtime_error& error) {
-      threw = true;
-      CHECK_THAT(std::string(error.what()), Catch::Contains(row.message));
-    } catch (const std::exception& error) {
-      FAIL_CHECK("threw another exception: " << error.what());
-      threw = true;
-    }
-    CHECK(threw);
-  }
+  check_rows_throw<std::runtime_error>(file_rows());
 }
 
 TEST_CASE("Bad input: every message names its entry point", "[input]") {

@@ -1080,7 +1080,6 @@ class World {
     auto& a = std::get<TA>(sets_);
     auto& b = std::get<TB>(sets_);
     const bool periodic = any_periodic();
-    const double lag = 0.5 * time_step_;  // velocities are at the half step
     double energy = elastic_energy_;  // locals: the force writes could alias the members
     std::size_t touching = contact_count_;
     auto& pair_list = pairs_[TA * type_count + TB];
@@ -1113,35 +1112,8 @@ class World {
         e.separate();
         continue;
       }
-      const double ca = a.contact_radius[i], cb = b.contact_radius[j];
-      if (!(c.depth <= def_.max_overlap * std::min(ca, cb))) {
-        pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ca, cb));
-      }
-      const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
-      const Vec3& wa = a.angular_velocity[i];
-      const Vec3& wb = b.angular_velocity[j];
-      const PairConstants& constants = constants_list[&e - pair_list.data()];
-      ContactKinematics k;
-      k.overlap = c.depth;
-      k.normal = c.normal;
-      k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
-      k.relative_angular_velocity = wb - wa;
-      k.effective_mass = constants.effective_mass;
-      k.effective_radius = constants.effective_radius;
-      k.effective_inertia = constants.effective_inertia;
-      k.velocity_lag = lag;
-      const ContactForce f = pair_law_force(k, constants, e.history);
-      e.history = f.tangential_displacement;
-      e.touching = true;
-      e.overlap = c.depth;
-      e.point = c.point;
-      e.normal = c.normal;
-      e.force = f.force;
-      b.force[j] += f.force;
-      b.torque[j] += arm_b.cross(f.force) + f.rolling_torque;
-      a.force[i] -= f.force;
-      a.torque[i] -= arm_a.cross(f.force) + f.rolling_torque;
-      energy += f.elastic_energy;
+      energy += apply_pair_contact(this_step, a, i, xa, b, j, xb, c,
+                                   constants_list[&e - pair_list.data()], e);
       ++touching;
     }
     elastic_energy_ = energy;
@@ -1181,37 +1153,48 @@ class World {
         e.separate();
         continue;
       }
-      const double ra = a.contact_radius[i], rb = b.contact_radius[j];
-      if (!(c.depth <= def_.max_overlap * std::min(ra, rb))) {
-        pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ra, rb));
-      }
-      const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
-      const Vec3& wa = a.angular_velocity[i];
-      const Vec3& wb = b.angular_velocity[j];
-      ContactKinematics k;
-      k.overlap = c.depth;
-      k.normal = c.normal;
-      k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
-      k.relative_angular_velocity = wb - wa;
-      const PairConstants& constants = constants_list[&e - pair_list.data()];
-      k.effective_mass = constants.effective_mass;
-      k.effective_radius = constants.effective_radius;
-      k.effective_inertia = constants.effective_inertia;
-      k.velocity_lag = 0.5 * time_step_;  // velocities are at the half step
-      const ContactForce f = pair_law_force(k, constants, e.history);
-      e.history = f.tangential_displacement;
-      e.touching = true;
-      e.overlap = c.depth;
-      e.point = c.point;
-      e.normal = c.normal;
-      e.force = f.force;
-      b.force[j] += f.force;
-      b.torque[j] += arm_b.cross(f.force) + f.rolling_torque;
-      a.force[i] -= f.force;
-      a.torque[i] -= arm_a.cross(f.force) + f.rolling_torque;
-      elastic_energy_ += f.elastic_energy;
+      elastic_energy_ += apply_pair_contact(this_step, a, i, xa, b, j, xb, c,
+                                            constants_list[&e - pair_list.data()], e);
       ++contact_count_;
     }
+  }
+
+  /// The contact law for one touching pair (xb: b's image nearest a): checks the overlap,
+  /// records the contact in `e`, adds the equal and opposite forces and torques, and returns
+  /// the elastic energy. Shared by the sphere and the general pair paths.
+  template <class SetA, class SetB>
+  [[gnu::always_inline]] double apply_pair_contact(std::size_t this_step, SetA& a, std::size_t i,
+                                                   const Vec3& xa, SetB& b, std::size_t j,
+                                                   const Vec3& xb, const Contact& c,
+                                                   const PairConstants& constants, PairState& e) {
+    const double ra = a.contact_radius[i], rb = b.contact_radius[j];
+    if (!(c.depth <= def_.max_overlap * std::min(ra, rb))) {
+      pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ra, rb));
+    }
+    const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
+    const Vec3& wa = a.angular_velocity[i];
+    const Vec3& wb = b.angular_velocity[j];
+    ContactKinematics k;
+    k.overlap = c.depth;
+    k.normal = c.normal;
+    k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
+    k.relative_angular_velocity = wb - wa;
+    k.effective_mass = constants.effective_mass;
+    k.effective_radius = constants.effective_radius;
+    k.effective_inertia = constants.effective_inertia;
+    k.velocity_lag = 0.5 * time_step_;  // velocities are at the half step
+    const ContactForce f = pair_law_force(k, constants, e.history);
+    e.history = f.tangential_displacement;
+    e.touching = true;
+    e.overlap = c.depth;
+    e.point = c.point;
+    e.normal = c.normal;
+    e.force = f.force;
+    b.force[j] += f.force;
+    b.torque[j] += arm_b.cross(f.force) + f.rolling_torque;
+    a.force[i] -= f.force;
+    a.torque[i] -= arm_a.cross(f.force) + f.rolling_torque;
+    return f.elastic_energy;
   }
 
   template <std::size_t T>
