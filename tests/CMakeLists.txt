@@ -15,6 +15,11 @@ target_include_directories(grainpack_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_precompile_headers(grainpack_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry>
                           <algorithm> <cmath> <functional> <string> <vector>)
 
+# Each layer's test files compile as one translation unit (a unity build): the library headers
+# are then parsed once per layer, which halves the test build (657 s of compiler time to 340 s
+# with g++ 12). Test files therefore share one namespace per layer: helpers shared by several
+# files live in tests/support/. The per-file targets below are never unity builds.
+option(GRAINPACK_UNITY_TESTS "Compile each layer's test files as one translation unit" ON)
 file(GLOB grainpack_test_layers LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 set(grainpack_test_groups "")
@@ -35,6 +40,7 @@ foreach(group IN LISTS grainpack_test_groups)
   target_link_libraries(${name} PRIVATE grainpack::grainpack grainpack_dev_options Catch2::Catch2WithMain)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_precompile_headers(${name} REUSE_FROM grainpack_test_pch)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${GRAINPACK_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
   catch_discover_tests(${name} TEST_PREFIX "${group}: " DISCOVERY_MODE PRE_TEST)
   # One executable per file too, outside `all`, for working on one file:
   # tests/shapes/test_ellipsoid.cpp -> `cmake --build build --target shapes_test_ellipsoid`.

@@ -25,17 +25,18 @@
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/random_octahedron.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "support/test_shapes.hpp"
 
 using grainpack::ConvexPolyhedron;
 using grainpack::Ellipsoid;
 using grainpack::Pose;
 using grainpack::Sphere;
 using grainpack::Vec3;
-using Box = Eigen::AlignedBox3d;
+using Region = Eigen::AlignedBox3d;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 Eigen::Quaterniond random_rotation(grainpack::Rng& rng) {
   const Eigen::Vector4d q = grainpack::random_unit_quaternion_wxyz(rng);
@@ -44,31 +45,14 @@ Eigen::Quaterniond random_rotation(grainpack::Rng& rng) {
 
 Pose at(const Vec3& x, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) { return Pose{x, q}; }
 
-// A host code's own convex shape, unknown to the library (an ellipsoid by its support only).
-struct HostEllipsoid {
-  Vec3 axes;
-  Vec3 support(const Vec3& d) const {
-    const double scale = d.cwiseAbs().maxCoeff();
-    if (!(scale > 0.0)) return Vec3::Zero();
-    const Vec3 s = axes.cwiseProduct(d / scale);
-    return axes.cwiseProduct(s) / s.norm();
-  }
-  double volume() const { return 4.0 / 3.0 * pi * axes.prod(); }
-  double surface_area() const { return grainpack::ellipsoid_surface_area(axes.x(), axes.y(), axes.z()); }
-  grainpack::Mat3 unit_density_inertia() const {
-    const Vec3 s = axes.cwiseProduct(axes);
-    return grainpack::Mat3(Vec3(s.y() + s.z(), s.x() + s.z(), s.x() + s.y()).asDiagonal()) * (volume() / 5.0);
-  }
-  double bounding_radius() const { return axes.maxCoeff(); }
-};
-static_assert(grainpack::Shape<HostEllipsoid> && !grainpack::Polytope<HostEllipsoid>);
+using grainpack_test::HostEllipsoid;  // a host code's own shape (tests/support/test_shapes.hpp)
 
 // A window of n x n x n lattice periods at a random offset: it holds exactly n^3 cells of
 // solid, whatever the offset, so its packing fraction is the lattice's.
-Box periodic_window(grainpack::Rng& rng, int n, double period = 1.0) {
+Region periodic_window(grainpack::Rng& rng, int n, double period = 1.0) {
   const Vec3 offset(grainpack::uniform(rng, 0, period), grainpack::uniform(rng, 0, period),
                     grainpack::uniform(rng, 0, period));
-  return Box(offset, offset + Vec3::Constant(n * period));
+  return Region(offset, offset + Vec3::Constant(n * period));
 }
 
 }  // namespace
@@ -80,14 +64,14 @@ TEST_CASE("Packing fraction: simple cubic spheres give pi/6 in any window of who
   for (int i = -1; i <= 5; ++i)
     for (int j = -1; j <= 5; ++j)
       for (int k = -1; k <= 5; ++k) lattice.add(Sphere(0.5), at(Vec3(i, j, k)));
-  CHECK(grainpack::packing_fraction(lattice, Box(Vec3::Zero(), Vec3::Constant(4.0))) ==
+  CHECK(grainpack::packing_fraction(lattice, Region(Vec3::Zero(), Vec3::Constant(4.0))) ==
         Approx(pi / 6.0).epsilon(1e-10));
   grainpack::Rng rng(11);
   for (int trial = 0; trial < 3; ++trial) {
     CHECK(grainpack::packing_fraction(lattice, periodic_window(rng, 3)) == Approx(pi / 6.0).epsilon(1e-10));
   }
   // The bulk window: a container of the lattice less half a period from every wall.
-  CHECK(grainpack::bulk_packing_fraction(lattice, Box(Vec3::Constant(-0.5), Vec3::Constant(4.5)), 0.5) ==
+  CHECK(grainpack::bulk_packing_fraction(lattice, Region(Vec3::Constant(-0.5), Vec3::Constant(4.5)), 0.5) ==
         Approx(pi / 6.0).epsilon(1e-10));
 }
 
@@ -125,7 +109,7 @@ TEST_CASE("Packing fraction: rotated polyhedra and ellipsoids on a lattice are e
         cubes.add(cube, at(Vec3(i, j, k), q));
         ellipsoids.add(ellipsoid, at(Vec3(i, j, k), q));
       }
-  const Box window = periodic_window(rng, 3);
+  const Region window = periodic_window(rng, 3);
   CHECK(grainpack::packing_fraction(octahedra, window) == Approx(octahedron.volume()).epsilon(1e-12));
   CHECK(grainpack::packing_fraction(cubes, window) == Approx(0.55 * 0.55 * 0.55).epsilon(1e-12));
   CHECK(grainpack::packing_fraction(ellipsoids, window) == Approx(ellipsoid.volume()).epsilon(1e-10));
@@ -155,7 +139,7 @@ TEST_CASE("Packing fraction: a periodic structure counts the images across the c
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k) lattice.add(Sphere(0.5), at(Vec3(i, j, k)));
-  CHECK(grainpack::packing_fraction(lattice, Box(Vec3::Zero(), Vec3::Constant(4.0))) ==
+  CHECK(grainpack::packing_fraction(lattice, Region(Vec3::Zero(), Vec3::Constant(4.0))) ==
         Approx(pi / 6.0).epsilon(1e-10));
 }
 
@@ -168,7 +152,7 @@ TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and
   grainpack::PackedStructure<Sphere> layer;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) layer.add(Sphere(radius), at(Vec3(radius * (2 * i + 1), radius * (2 * j + 1), radius)));
-  const Box region(Vec3::Zero(), Vec3(12.0, 12.0, 3.0));
+  const Region region(Vec3::Zero(), Vec3(12.0, 12.0, 3.0));
   const grainpack::PackingProfile profile =
       grainpack::packing_profile(layer, region, 2, grainpack::BoxFace::lower, thickness);
   REQUIRE(profile.fraction.size() == 24);
@@ -183,7 +167,7 @@ TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and
   CHECK(std::abs(profile.distance[static_cast<std::size_t>(peak)] - radius) <= thickness);
   // The same slabs counted from the upper face of a region ending at z = 2R.
   const grainpack::PackingProfile upper =
-      grainpack::packing_profile(layer, Box(Vec3(0, 0, -1), Vec3(12.0, 12.0, 2.0)), 2, grainpack::BoxFace::upper, thickness, 16);
+      grainpack::packing_profile(layer, Region(Vec3(0, 0, -1), Vec3(12.0, 12.0, 2.0)), 2, grainpack::BoxFace::upper, thickness, 16);
   for (std::size_t k = 0; k < 16; ++k) CHECK(upper.fraction[k] == Approx(profile.fraction[15 - k]).margin(1e-12));
 }
 
@@ -202,7 +186,7 @@ TEST_CASE("Packing profile: a slab's value is the mean of the plane area fractio
         layer.add(Ellipsoid(0.9, 0.6, 0.5), at(x, random_rotation(rng)));
       }
     }
-  const Box region(Vec3(0.3, 0.3, 0.0), Vec3(7.7, 7.7, 2.0));  // laterally cuts the outer particles
+  const Region region(Vec3(0.3, 0.3, 0.0), Vec3(7.7, 7.7, 2.0));  // laterally cuts the outer particles
   const double thickness = 0.5;
   const grainpack::PackingProfile profile = grainpack::packing_profile(layer, region, 2, grainpack::BoxFace::lower, thickness);
   REQUIRE(profile.fraction.size() == 4);
@@ -274,7 +258,7 @@ TEST_CASE("Delesse: the mean section area fraction over random planes is the vol
   const double length = 8.0;
   const auto arrangement = random_arrangement(rng, length, 400);
   REQUIRE(arrangement.size() > 60);
-  const Box window(Vec3::Zero(), Vec3::Constant(length));
+  const Region window(Vec3::Zero(), Vec3::Constant(length));
   const double exact = grainpack::packing_fraction(arrangement, window);
   INFO("particles " << arrangement.size() << ", exact volume fraction " << exact);
   REQUIRE(exact > 0.1);
@@ -295,7 +279,7 @@ TEST_CASE("Section area fraction: exact for spheres cut through their centres", 
     for (int j = 0; j <= 4; ++j)
       for (int k = -1; k <= 1; ++k) lattice.add(Sphere(0.5), at(Vec3(i, j, k)));
   const grainpack::SectionAreaFraction f = grainpack::section_area_fraction(
-      lattice, grainpack::SectionPlane{Vec3::Zero(), Vec3::UnitZ()}, Box(Vec3(0, 0, -1), Vec3(4, 4, 1)));
+      lattice, grainpack::SectionPlane{Vec3::Zero(), Vec3::UnitZ()}, Region(Vec3(0, 0, -1), Vec3(4, 4, 1)));
   CHECK(f.window_area == Approx(16.0));
   CHECK(f.fraction == Approx(pi / 4.0).epsilon(1e-12));
   CHECK(f.particles_cut == 25);
@@ -449,12 +433,12 @@ TEST_CASE("Sizes: S-V fits and grading of the packed particles", "[analysis][pac
 TEST_CASE("Packing statistics: bad input is rejected with the parameter named", "[analysis][packing]") {
   grainpack::PackedStructure<Sphere> one;
   one.add(Sphere(1.0), at(Vec3::Zero()));
-  CHECK_THROWS_WITH(grainpack::packing_fraction(one, Box(Vec3::Zero(), Vec3(1, 0, 1))),
+  CHECK_THROWS_WITH(grainpack::packing_fraction(one, Region(Vec3::Zero(), Vec3(1, 0, 1))),
                     Catch::Contains("window extent along axis 1"));
-  CHECK_THROWS_WITH(grainpack::bulk_window(Box(Vec3::Zero(), Vec3::Ones()), 0.6), Catch::Contains("margin"));
-  CHECK_THROWS_WITH(grainpack::packing_profile(one, Box(Vec3::Zero(), Vec3::Ones()), 3, grainpack::BoxFace::lower, 0.1),
+  CHECK_THROWS_WITH(grainpack::bulk_window(Region(Vec3::Zero(), Vec3::Ones()), 0.6), Catch::Contains("margin"));
+  CHECK_THROWS_WITH(grainpack::packing_profile(one, Region(Vec3::Zero(), Vec3::Ones()), 3, grainpack::BoxFace::lower, 0.1),
                     Catch::Contains("axis"));
-  CHECK_THROWS_WITH(grainpack::packing_profile(one, Box(Vec3::Zero(), Vec3::Ones()), 2, grainpack::BoxFace::lower, 0.1, 11),
+  CHECK_THROWS_WITH(grainpack::packing_profile(one, Region(Vec3::Zero(), Vec3::Ones()), 2, grainpack::BoxFace::lower, 0.1, 11),
                     Catch::Contains("slab_count"));
   CHECK_THROWS_AS(grainpack::find_contacts(one, -1.0), std::invalid_argument);
   const std::vector<std::pair<std::size_t, std::size_t>> unknown{{0, 7}};
@@ -477,7 +461,7 @@ TEST_CASE("Structure view: a host code's own arrays, ids and all", "[analysis][p
       }
   const auto view = grainpack::make_structure(grainpack::ParticleSpan<Sphere>{shapes, positions, orientations, {}, ids});
   CHECK(view.size() == 27);
-  CHECK(grainpack::packing_fraction(view, Box(Vec3::Zero(), Vec3::Constant(2.0))) == Approx(pi / 6.0).epsilon(1e-10));
+  CHECK(grainpack::packing_fraction(view, Region(Vec3::Zero(), Vec3::Constant(2.0))) == Approx(pi / 6.0).epsilon(1e-10));
   const auto contacts = grainpack::find_contacts(view, 1e-9);
   REQUIRE(contacts.size() == 54);
   CHECK(contacts.front().first >= 1000);

@@ -19,6 +19,7 @@
 #include "grainpack/shapes/mesh.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "support/test_shapes.hpp"
 
 using grainpack::Mat3;
 using grainpack::Pose;
@@ -29,26 +30,9 @@ using grainpack::Vec3;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
-// A host code's own ellipsoid, unknown to the library: only the Shape concept.
-struct HostEllipsoid {
-  Vec3 axes;
-  Vec3 support(const Vec3& d) const {
-    const double scale = d.cwiseAbs().maxCoeff();
-    if (!(scale > 0.0)) return Vec3::Zero();
-    const Vec3 s = axes.cwiseProduct(d / scale);
-    return axes.cwiseProduct(s) / s.norm();
-  }
-  double volume() const { return 4.0 / 3.0 * pi * axes.prod(); }
-  double surface_area() const { return grainpack::ellipsoid_surface_area(axes.x(), axes.y(), axes.z()); }
-  Mat3 unit_density_inertia() const {
-    const Vec3 s = axes.cwiseProduct(axes);
-    return Mat3(Vec3(s.y() + s.z(), s.x() + s.z(), s.x() + s.y()).asDiagonal()) * (volume() / 5.0);
-  }
-  double bounding_radius() const { return axes.maxCoeff(); }
-};
-static_assert(grainpack::Shape<HostEllipsoid> && !grainpack::Polytope<HostEllipsoid>);
+using grainpack_test::HostEllipsoid;  // a host code's own shape (tests/support/test_shapes.hpp)
 
 Pose random_pose(grainpack::Rng& rng) {
   const Eigen::Vector4d q = grainpack::random_unit_quaternion_wxyz(rng);

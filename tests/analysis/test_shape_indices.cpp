@@ -20,25 +20,8 @@ namespace {
 using grainpack_test::Box;
 static_assert(grainpack::Shape<Box>);
 
-// Any shape turned by a rotation R (body -> rotated frame).
-template <grainpack::Shape S>
-struct Rotated {
-  S shape;
-  Mat3 rotation;
-  Vec3 support(const Vec3& d) const {
-    return rotation * Vec3(shape.support(rotation.transpose() * d));
-  }
-  double volume() const { return shape.volume(); }
-  double surface_area() const { return shape.surface_area(); }
-  Mat3 unit_density_inertia() const {
-    return rotation * Mat3(shape.unit_density_inertia()) * rotation.transpose();
-  }
-  double bounding_radius() const { return shape.bounding_radius(); }
-};
-
-Mat3 some_rotation() {
-  return Eigen::AngleAxisd(0.7, Vec3(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
-}
+using grainpack_test::Rotated;
+using grainpack_test::some_rotation;
 
 }  // namespace
 

@@ -32,14 +32,8 @@ struct PointHull {
 };
 static_assert(grainpack::SupportMap<PointHull> && !grainpack::Shape<PointHull>);
 
-template <grainpack::SupportMap S>
-struct Rotated {
-  S shape;
-  Mat3 rotation;
-  Vec3 support(const Vec3& d) const {
-    return rotation * Vec3(shape.support(rotation.transpose() * d));
-  }
-};
+using grainpack_test::Rotated;
+using grainpack_test::some_rotation;
 
 double aperture(const auto& shape, const Vec3& e1, const Vec3& e2) {
   return std::max(grainpack::caliper_width(shape, e1), grainpack::caliper_width(shape, e2));
@@ -104,10 +98,6 @@ double dense_sieve_size(const S& shape) {
     overall = std::min(overall, c.value);
   }
   return overall;
-}
-
-Mat3 some_rotation() {
-  return Eigen::AngleAxisd(2.1, Vec3(0.3, -1.0, 0.8).normalized()).toRotationMatrix();
 }
 
 PointHull regular_tetrahedron() {  // edge 2 sqrt(2)

@@ -38,12 +38,12 @@ static_assert(grainpack::Shape<Capsule> && !grainpack::Polytope<Capsule>);
 
 /// A host polytope defined here: the box |x| <= hx, |y| <= hy, |z| <= hz as vertices and
 /// counter-clockwise quadrilateral faces, so tessellate takes the exact path.
-struct LocalBox {
+struct PolytopeBox {
   Vec3 h;
   std::vector<Vec3> vertex_list;
   std::vector<std::array<int, 4>> face_list;
   std::vector<Vec3> normal_list;
-  explicit LocalBox(Vec3 half) : h(half) {
+  explicit PolytopeBox(Vec3 half) : h(half) {
     for (int i = 0; i < 8; ++i) {
       vertex_list.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(),
                                i & 4 ? h.z() : -h.z());
@@ -64,7 +64,7 @@ struct LocalBox {
   const std::vector<std::array<int, 4>>& faces() const { return face_list; }
   const std::vector<Vec3>& face_normals() const { return normal_list; }
 };
-static_assert(grainpack::Polytope<LocalBox>);
+static_assert(grainpack::Polytope<PolytopeBox>);
 
 /// The 12-triangle unit cube [0, 1]^3, outward.
 TriangleMesh unit_cube_mesh() {
@@ -239,7 +239,7 @@ TEST_CASE("Mesh: polytopes are meshed exactly, watertight, edges within size", "
       }
     }
   }
-  const LocalBox box(Vec3(0.5, 1.0, 0.02));  // a host polytope, and a thin one
+  const PolytopeBox box(Vec3(0.5, 1.0, 0.02));  // a host polytope, and a thin one
   const TriangleMesh mesh = tessellate(box, 0.1);
   REQUIRE(is_watertight(mesh));
   CHECK(max_edge_length(mesh) <= 0.1);

@@ -41,7 +41,7 @@ struct LocalEllipsoid {
 };
 
 /// |x| <= h_x, |y| <= h_y, |z| <= h_z: rho(u) = min_i h_i / |u_i|.
-struct LocalBox {
+struct RadialBox {
   Vec3 half;
   Vec3 support(const Vec3& d) const {
     return {d.x() >= 0 ? half.x() : -half.x(), d.y() >= 0 ? half.y() : -half.y(),
@@ -172,13 +172,13 @@ TEST_CASE("Ray cast: boxes, octahedron and capsule are exact on faces, edges and
   const auto directions = test_directions(400);
   for (const Vec3& half : {Vec3(1, 1, 1), Vec3(1, 2, 3), Vec3(1, 1, 1e-3)}) {
     INFO("box half-sides " << half.transpose());
-    CHECK(worst_relative_error(LocalBox{half}, directions) <= 1e-12);
+    CHECK(worst_relative_error(RadialBox{half}, directions) <= 1e-12);
   }
   CHECK(worst_relative_error(LocalOctahedron{}, directions) <= 1e-12);
   CHECK(worst_relative_error(LocalCapsule{0.8, 0.5}, directions) <= 1e-12);
 
   // Faces hit at their centres, edges at their midpoints, vertices exactly.
-  const LocalBox cube{Vec3(1, 1, 1)};
+  const RadialBox cube{Vec3(1, 1, 1)};
   CHECK(boundary_distance(cube, Vec3(1, 0, 0)) == Approx(1.0).epsilon(1e-15));
   CHECK(boundary_distance(cube, Vec3(1, 1, 0).normalized()) ==
         Approx(std::sqrt(2.0)).epsilon(1e-14));
@@ -189,7 +189,7 @@ TEST_CASE("Ray cast: boxes, octahedron and capsule are exact on faces, edges and
         Approx(1.0 / std::sqrt(3.0)).epsilon(1e-14));
 
   // A face hit reports the face normal.
-  const auto hit = boundary_hit(LocalBox{Vec3(1, 2, 3)}, Vec3(0.1, 0.2, 1).normalized());
+  const auto hit = boundary_hit(RadialBox{Vec3(1, 2, 3)}, Vec3(0.1, 0.2, 1).normalized());
   CHECK((hit.normal - Vec3(0, 0, 1)).norm() <= 1e-12);
 }
 

@@ -28,31 +28,8 @@ using grainpack::Vec3;
 
 namespace {
 
-/// A host code's own shape: a capsule (segment of half-length h along z, radius r).
-class Capsule {
- public:
-  Capsule(double half_length, double radius) : h_(half_length), r_(radius) {}
-  Vec3 support(const Vec3& d) const {
-    const double scale = d.cwiseAbs().maxCoeff();
-    if (!(scale > 0.0)) return Vec3(0.0, 0.0, h_);
-    const Vec3 u = d / scale;
-    return u * (r_ / u.norm()) + Vec3(0.0, 0.0, u.z() >= 0.0 ? h_ : -h_);
-  }
-  double volume() const { return std::numbers::pi * r_ * r_ * (2.0 * h_ + 4.0 / 3.0 * r_); }
-  double surface_area() const { return 4.0 * std::numbers::pi * r_ * (h_ + r_); }
-  Mat3 unit_density_inertia() const {
-    const double pi = std::numbers::pi;
-    const double cylinder = pi * r_ * r_ * 2.0 * h_, caps = 4.0 / 3.0 * pi * r_ * r_ * r_;
-    const double axial = cylinder * r_ * r_ / 2.0 + caps * 2.0 * r_ * r_ / 5.0;
-    const double transverse = cylinder * (r_ * r_ / 4.0 + h_ * h_ / 3.0) +
-                              caps * (2.0 * r_ * r_ / 5.0 + h_ * h_ + 3.0 * h_ * r_ / 4.0);
-    return Vec3(transverse, transverse, axial).asDiagonal();
-  }
-  double bounding_radius() const { return h_ + r_; }
-
- private:
-  double h_, r_;
-};
+// A host code's own shape (tests/support/test_shapes.hpp).
+using grainpack_test::Capsule;
 
 template <class S>
 S make_shape();

@@ -4,14 +4,17 @@
 
 // Host shapes written outside include/, shared by the tests that check that a host code's own
 // convex type works everywhere without a change to the library: a box (Polytope-free, support
-// only) and a capsule. One definition, so the tests agree on their formulas.
+// only) and a capsule, and a rotated view of any shape. One definition, so the tests agree on
+// their formulas.
 
 #include <cmath>
 #include <numbers>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/shapes/ellipsoid.hpp"
 
 namespace grainpack_test {
 
@@ -72,5 +75,45 @@ struct Capsule {
   double bounding_radius() const { return half_length + radius; }
 };
 static_assert(grainpack::Shape<Capsule>);
+
+/// A host code's ellipsoid, known by its support mapping only (not the library's Ellipsoid).
+struct HostEllipsoid {
+  Vec3 axes;
+  Vec3 support(const Vec3& d) const {
+    const double scale = d.cwiseAbs().maxCoeff();
+    if (!(scale > 0.0)) return Vec3::Zero();
+    const Vec3 s = axes.cwiseProduct(d / scale);
+    return axes.cwiseProduct(s) / s.norm();
+  }
+  double volume() const { return 4.0 / 3.0 * std::numbers::pi * axes.prod(); }
+  double surface_area() const { return grainpack::ellipsoid_surface_area(axes.x(), axes.y(), axes.z()); }
+  Mat3 unit_density_inertia() const {
+    const Vec3 s = axes.cwiseProduct(axes);
+    return Mat3(Vec3(s.y() + s.z(), s.x() + s.z(), s.x() + s.y()).asDiagonal()) * (volume() / 5.0);
+  }
+  double bounding_radius() const { return axes.maxCoeff(); }
+};
+static_assert(grainpack::Shape<HostEllipsoid>);
+
+/// Any support map turned by a rotation R (body -> rotated frame); a Shape if S is one.
+template <grainpack::SupportMap S>
+struct Rotated {
+  S shape;
+  Mat3 rotation;
+  Vec3 support(const Vec3& d) const {
+    return rotation * Vec3(shape.support(rotation.transpose() * d));
+  }
+  double volume() const requires grainpack::Shape<S> { return shape.volume(); }
+  double surface_area() const requires grainpack::Shape<S> { return shape.surface_area(); }
+  Mat3 unit_density_inertia() const requires grainpack::Shape<S> {
+    return rotation * Mat3(shape.unit_density_inertia()) * rotation.transpose();
+  }
+  double bounding_radius() const requires grainpack::Shape<S> { return shape.bounding_radius(); }
+};
+
+/// A rotation with no symmetry of the test shapes (no axis aligned, angle not a fraction of pi).
+inline Mat3 some_rotation() {
+  return Eigen::AngleAxisd(2.1, Vec3(0.3, -1.0, 0.8).normalized()).toRotationMatrix();
+}
 
 }  // namespace grainpack_test

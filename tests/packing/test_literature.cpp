@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Packing fractions of polyhedra and ellipsoids against the literature (the table "Packing
+// fractions from the literature" of the reference notes): poured frictional beds and frictionless
+// jamming in a periodic box, so that no wall zone lowers the value. Hidden ([slow][.]): about a
+// minute each in Release; run them with `packing_tests "[literature]"`.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "grainpack/packing/compaction.hpp"
+#include "grainpack/packing/deposition.hpp"
+#include "grainpack/packing/insertion.hpp"
+#include "grainpack/shapes/polyhedra.hpp"
+
+using namespace grainpack;
+
+namespace {
+
+/// Monodisperse by volume-equivalent diameter 1 mm: the dice of the experiments are one size.
+const Grading one_millimetre = uniform_by_volume(1e-3, 1e-3 * (1 + 1e-9));
+
+template <Shape S>
+ShapeSet<S> one_shape(const S& shape, const std::string& name) {
+  return ShapeSet<S>::from_shapes({shape}, {1.0}, SizeMeasure::volume_equivalent_diameter, {name});
+}
+
+/// `count` particles inserted at packing fraction 0.25 into a periodic cube, compacted without
+/// friction until jammed (strain 2e-5 per step, as the sphere test that gives 0.636).
+template <Shape S>
+CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigned seed) {
+  const Material frictionless{.restitution = 0.3, .friction = 0.0};
+  Rng rng(seed);
+  auto particles = sample_particles(set, one_millimetre, count, rng);
+  double volume = 0.0;
+  for (const auto& p : particles) volume += p.volume;
+  const Container box{Vec3::Zero(), Vec3::Constant(std::cbrt(volume / 0.25)), {true, true, true}};
+  World<S> world(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, box), {frictionless});
+  insert_random(world, box, std::move(particles), rng);
+  CompactionOptions options;
+  options.strain_per_step = 2e-5;
+  return compact(world, box, options);
+}
+
+/// `count` particles poured under gravity onto a floor, sides periodic (7 x 7 mm), friction 0.5
+/// (plastic dice on each other, about 0.4-0.5); the core slab two diameters from the floor and
+/// the surface.
+template <Shape S>
+DepositionResult pour(const ShapeSet<S>& set, std::size_t count, unsigned seed) {
+  const Material dice{.density = 1200.0, .restitution = 0.5, .friction = 0.5};
+  const Container box{Vec3::Zero(), Vec3(7e-3, 7e-3, 20e-3), {true, true, false}};
+  World<S> world(with_container(WorldDef{}, box), {dice});
+  Rng rng(seed);
+  return deposit(world, box, sample_particles(set, one_millimetre, count, rng), rng);
+}
+
+}  // namespace
+
+// Baker & Kudrolli 2010 (PRE 82:061304), dice settled from a fluidised bed: tetrahedra 0.51,
+// cubes 0.54, octahedra 0.52 (their loosest states; about +-0.01). A poured DEM bed at friction
+// 0.5 is the same kind of state; the band +-0.04 covers the spread of loose states with friction
+// 0.4-0.7 and pour height (for spheres, 0.55-0.62 across those protocols).
+TEST_CASE("Literature: poured frictional tetrahedra, cubes and octahedra near the loose dice", "[packing][literature][slow][.]") {
+  struct Case {
+    PolyhedronKind kind;
+    double loose;
+  };
+  const Case c = GENERATE(Case{PolyhedronKind::tetrahedron, 0.51}, Case{PolyhedronKind::hexahedron_1, 0.54},
+                          Case{PolyhedronKind::octahedron_1, 0.52});
+  const DepositionResult r = pour(one_shape(make_polyhedron(c.kind), std::string(name(c.kind))), 500, 5);
+  WARN(name(c.kind) << " poured: core phi " << r.packing_fraction << " (Baker & Kudrolli " << c.loose << "), bulk "
+                    << r.bulk_packing_fraction << ", " << r.steps << " steps, " << r.wall_seconds << " s");
+  CHECK(r.status == DepositionStatus::settled);
+  CHECK(std::abs(r.packing_fraction - c.loose) <= 0.04);
+}
+
+// Frictionless jamming: Baker & Kudrolli's vibrated dice (frictional) reach 0.64 (tetrahedra),
+// 0.67 (cubes) and 0.64 (octahedra); frictionless jamming reaches at least that (for spheres both
+// give 0.64). The hard-particle Monte Carlo compression of Haji-Akbari et al. 2009 (Nature
+// 462:773) packs disordered tetrahedra to 0.7858, an upper bound for a finite-rate DEM jam.
+TEST_CASE("Literature: frictionless tetrahedra, cubes and octahedra jam above the vibrated dice", "[packing][literature][slow][.]") {
+  struct Case {
+    PolyhedronKind kind;
+    double vibrated;
+  };
+  const Case c = GENERATE(Case{PolyhedronKind::tetrahedron, 0.64}, Case{PolyhedronKind::hexahedron_1, 0.67},
+                          Case{PolyhedronKind::octahedron_1, 0.64});
+  const CompactionResult r = jam_periodic(one_shape(make_polyhedron(c.kind), std::string(name(c.kind))), 400, 9);
+  WARN(name(c.kind) << " jammed (periodic): phi " << r.packing_fraction << " (vibrated dice " << c.vibrated
+                    << "), " << r.steps << " steps, " << r.wall_seconds << " s, max overlap "
+                    << r.overlaps.max_relative);
+  CHECK(r.status == CompactionStatus::jammed);
+  CHECK(r.packing_fraction >= c.vibrated - 0.02);
+  CHECK(r.packing_fraction <= 0.7858);
+}
+
+// Donev et al. 2004 (Science 303:990): frictionless hard ellipsoids 1.25:1:0.8 jam at 0.735 (Man
+// et al. 2005, PRL 94:198001, measure 0.74 with M&M's candies). Finite-rate DEM compaction jams
+// below the slow Lubachevsky-Stillinger limit, as it does for spheres (0.636 against 0.64).
+TEST_CASE("Literature: frictionless ellipsoids 1.25:1:0.8 jam near 0.735", "[packing][literature][slow][.]") {
+  const CompactionResult r = jam_periodic(one_shape(Ellipsoid(1.25, 1.0, 0.8), "ellipsoid 1.25:1:0.8"), 400, 9);
+  WARN("ellipsoids 1.25:1:0.8 jammed (periodic): phi " << r.packing_fraction << " (Donev 0.735), " << r.steps
+                                                        << " steps, " << r.wall_seconds << " s");
+  CHECK(r.status == CompactionStatus::jammed);
+  CHECK(r.packing_fraction >= 0.735 - 0.035);
+  CHECK(r.packing_fraction <= 0.735 + 0.01);
+}
+
+// The paper's own shape sets jammed without a wall zone (no literature value; reported beside
+// the walled examples).
+TEST_CASE("Literature: cement octahedra and the nine-polyhedra mix jam in a periodic box (value reported)",
+          "[packing][literature][slow][.]") {
+  const CompactionResult cement = jam_periodic(cement_octahedron_set({}, SizeMeasure::volume_equivalent_diameter), 400, 9);
+  WARN("cement octahedra jammed (periodic): phi " << cement.packing_fraction << ", " << cement.steps << " steps, "
+                                                   << cement.wall_seconds << " s");
+  const CompactionResult nine =
+      jam_periodic(nine_polyhedra_set(Table2Column::revised, SizeMeasure::volume_equivalent_diameter), 400, 9);
+  WARN("nine polyhedra (revised) jammed (periodic): phi " << nine.packing_fraction << ", " << nine.steps
+                                                           << " steps, " << nine.wall_seconds << " s");
+  CHECK(cement.status == CompactionStatus::jammed);
+  CHECK(nine.status == CompactionStatus::jammed);
+  CHECK(cement.packing_fraction > 0.6);
+  CHECK(nine.packing_fraction > 0.6);
+}
