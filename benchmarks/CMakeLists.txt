@@ -6,3 +6,10 @@ foreach(source IN LISTS grainpack_benchmarks)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE grainpack::grainpack grainpack_dev_options benchmark::benchmark_main)
 endforeach()
+
+# FCL and Bullet side by side with collide(), on the same pairs as bench_narrowphase (needs
+# libfcl-dev and libbullet-dev).
+option(GRAINPACK_BENCH_PEERS "Build bench_narrowphase_peers (FCL and Bullet narrowphase)" OFF)
+if(GRAINPACK_BENCH_PEERS)
+  add_subdirectory(peers)
+endif()

@@ -79,15 +79,15 @@ Contact collide_plane(const S& shape, const Pose& pose, const Plane& plane) {
     const Mat3 rotation = pose.orientation.toRotationMatrix();
     const Vec3 up = rotation.transpose() * n;                    // body frame
     const double surface = plane.offset - n.dot(pose.position);  // the wall is up . x = surface
-    double deepest = 0.0;
-    for (const auto& vertex : shape.vertices()) deepest = std::max(deepest, surface - up.dot(Vec3(vertex)));
+    double deepest_below = 0.0;
+    for (const auto& vertex : shape.vertices()) deepest_below = std::max(deepest_below, surface - up.dot(Vec3(vertex)));
     Vec3 weighted = Vec3::Zero();
     double weight = 0.0;
     for (const auto& vertex : shape.vertices()) {
       const Vec3 v = vertex;
       const double below = surface - up.dot(v);
       if (below > 0.0) {
-        const double w = detail::contact_patch_weight(below, deepest);
+        const double w = detail::contact_patch_weight(below, deepest_below);
         weighted += w * (v + 0.5 * below * up);
         weight += w;
       }
