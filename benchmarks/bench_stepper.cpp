@@ -14,6 +14,13 @@
 //   init_S1.xyz; writes the final x y z r to GRAINPACK_PEER_OUT when set (for analyze.py).
 //   Counters: time_per_particle_step (CPU time of the 56,180 steps / (N x steps)), the final
 //   contacts and candidate pairs, and the number of neighbour-list rebuilds.
+// - BM_PeerScenePolyhedraP1: scene P1 of the same comparison (500 regular octahedra of 1 mm
+//   volume-equivalent diameter poured into a 10 x 10 mm box, walls at x, y = 0 and L and a floor,
+//   time step 8.9 us), run once if GRAINPACK_PEER_P1 names its states (x y z qw qx qy qz per
+//   line, m; from peers/yade_polyhedra_p1.py --generate, or a final state of either code for a
+//   settled bed); GRAINPACK_PEER_P1_STEPS sets the steps (default 20,000); writes the final states
+//   to GRAINPACK_PEER_OUT when set. Counters: time_per_particle_step (CPU time of the steps /
+//   (N x steps)), final contacts and overlaps (relative to the volume-equivalent radius).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -192,5 +199,69 @@ void BM_PeerSceneS1(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PeerSceneS1)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_PeerScenePolyhedraP1(benchmark::State& state) {
+  const char* path = std::getenv("GRAINPACK_PEER_P1");
+  if (path == nullptr) {
+    state.SkipWithError("set GRAINPACK_PEER_P1 to the scene's initial states (x y z qw qx qy qz, m)");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  constexpr double side = 10.0e-3, height = 40.0e-3;
+  const char* steps_text = std::getenv("GRAINPACK_PEER_P1_STEPS");
+  const std::size_t steps = steps_text != nullptr ? std::strtoul(steps_text, nullptr, 10) : 20000;
+  const auto octahedron = make_shape<grainpack::ConvexPolyhedron>();
+  std::size_t count = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    grainpack::World<grainpack::ConvexPolyhedron> world(grainpack::WorldDef{.time_step = 8.9e-6},
+                                                        {grain});
+    world.add_walls(grainpack::box_walls(Vec3::Zero(), Vec3(side, side, height),
+                                         {.upper = {false, false, true}}));
+    std::FILE* in = std::fopen(path, "r");
+    if (in == nullptr) {
+      state.SkipWithError("cannot open GRAINPACK_PEER_P1");
+      break;
+    }
+    char line[512];
+    while (std::fgets(line, sizeof line, in) != nullptr) {
+      double x, y, z, qw, qx, qy, qz;
+      if (line[0] != '#' &&
+          std::sscanf(line, "%lf %lf %lf %lf %lf %lf %lf", &x, &y, &z, &qw, &qx, &qy, &qz) == 7) {
+        world.add(octahedron, Pose{Vec3(x, y, z), Eigen::Quaterniond(qw, qx, qy, qz).normalized()});
+      }
+    }
+    std::fclose(in);
+    count = world.size();
+    state.ResumeTiming();
+    world.step(steps);
+    state.PauseTiming();
+    const auto overlaps = world.overlap_statistics();
+    state.counters["final_kinetic_energy_J"] = world.kinetic_energy();
+    state.counters["contacts"] = static_cast<double>(world.contact_count());
+    state.counters["mean_overlap_rel"] = overlaps.mean_relative;
+    state.counters["max_overlap_rel"] = overlaps.max_relative;
+    state.counters["narrowphase_failures"] = static_cast<double>(world.narrowphase_failures());
+    if (const char* out_path = std::getenv("GRAINPACK_PEER_OUT")) {
+      if (std::FILE* out = std::fopen(out_path, "w")) {
+        std::fprintf(out, "# x y z qw qx qy qz (grainpack, scene P1 after %zu steps)\n", steps);
+        const auto& set = world.particles<grainpack::ConvexPolyhedron>();
+        for (std::size_t i = 0; i < set.size(); ++i) {
+          const Vec3& p = set.position[i];
+          const Eigen::Quaterniond& q = set.orientation[i];
+          std::fprintf(out, "%.9e %.9e %.9e %.9e %.9e %.9e %.9e\n", p.x(), p.y(), p.z(), q.w(), q.x(),
+                       q.y(), q.z());
+        }
+        std::fclose(out);
+      }
+    }
+    state.ResumeTiming();
+  }
+  state.counters["time_per_particle_step"] = benchmark::Counter(
+      static_cast<double>(count * steps),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PeerScenePolyhedraP1)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace

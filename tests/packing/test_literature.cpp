@@ -4,6 +4,7 @@
 // jamming in a periodic box, so that no wall zone lowers the value. Hidden ([slow][.]): about a
 // minute each in Release; run them with `packing_tests "[literature]"`.
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -18,28 +19,44 @@ using namespace grainpack;
 
 namespace {
 
+/// Random insertion of 400 tetrahedra in a periodic cube saturates near 0.2 (spheres: 0.38), of
+/// random octahedra near 0.24: the polyhedra start their compaction at 0.15.
+constexpr double polyhedra_start = 0.15;
+
 /// Monodisperse by volume-equivalent diameter 1 mm: the dice of the experiments are one size.
 const Grading one_millimetre = uniform_by_volume(1e-3, 1e-3 * (1 + 1e-9));
+
+/// Progress on stderr every 20,000 steps: these runs take minutes.
+ProgressOptions progress_on_stderr(const std::string& what) {
+  return {[what](const Progress& p) {
+            std::fprintf(stderr, "%s: %s step %zu, phi %.4f, kinetic energy %.3g J, max overlap %.2f%%\n",
+                         what.c_str(), std::string(p.phase).c_str(), p.step, p.packing_fraction,
+                         p.kinetic_energy, 100.0 * p.max_overlap);
+            return true;
+          },
+          20000};
+}
 
 template <Shape S>
 ShapeSet<S> one_shape(const S& shape, const std::string& name) {
   return ShapeSet<S>::from_shapes({shape}, {1.0}, SizeMeasure::volume_equivalent_diameter, {name});
 }
 
-/// `count` particles inserted at packing fraction 0.25 into a periodic cube, compacted without
+/// `count` particles inserted at packing fraction `start` into a periodic cube, compacted without
 /// friction until jammed (strain 2e-5 per step, as the sphere test that gives 0.636).
 template <Shape S>
-CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigned seed) {
+CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigned seed, double start) {
   const Material frictionless{.restitution = 0.3, .friction = 0.0};
   Rng rng(seed);
   auto particles = sample_particles(set, one_millimetre, count, rng);
   double volume = 0.0;
   for (const auto& p : particles) volume += p.volume;
-  const Container box{Vec3::Zero(), Vec3::Constant(std::cbrt(volume / 0.25)), {true, true, true}};
+  const Container box{Vec3::Zero(), Vec3::Constant(std::cbrt(volume / start)), {true, true, true}};
   World<S> world(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, box), {frictionless});
   insert_random(world, box, std::move(particles), rng);
   CompactionOptions options;
   options.strain_per_step = 2e-5;
+  options.progress = progress_on_stderr(set.kind(0).name);
   return compact(world, box, options);
 }
 
@@ -52,7 +69,14 @@ DepositionResult pour(const ShapeSet<S>& set, std::size_t count, unsigned seed) 
   const Container box{Vec3::Zero(), Vec3(7e-3, 7e-3, 20e-3), {true, true, false}};
   World<S> world(with_container(WorldDef{}, box), {dice});
   Rng rng(seed);
-  return deposit(world, box, sample_particles(set, one_millimetre, count, rng), rng);
+  DepositionOptions options;
+  options.insertion_fraction = 0.1;  // random insertion of tetrahedra saturates near 0.2 here
+  // Settled at 1e-5 of the lift energy (rms speed about 0.5 mm/s, 1% of a diameter in 20 ms):
+  // flat faces resting on flat faces keep a faint chatter above the default 1e-6.
+  options.kinetic_energy_ratio = 1e-5;
+  options.max_steps = 500000;
+  options.progress = progress_on_stderr(set.kind(0).name);
+  return deposit(world, box, sample_particles(set, one_millimetre, count, rng), rng, options);
 }
 
 }  // namespace
@@ -61,7 +85,7 @@ DepositionResult pour(const ShapeSet<S>& set, std::size_t count, unsigned seed) 
 // cubes 0.54, octahedra 0.52 (their loosest states; about +-0.01). A poured DEM bed at friction
 // 0.5 is the same kind of state; the band +-0.04 covers the spread of loose states with friction
 // 0.4-0.7 and pour height (for spheres, 0.55-0.62 across those protocols).
-TEST_CASE("Literature: poured frictional tetrahedra, cubes and octahedra near the loose dice", "[packing][literature][slow][.]") {
+TEST_CASE("Literature: poured frictional tetrahedra / cubes / octahedra settle near the loose dice", "[packing][literature][slow][.]") {
   struct Case {
     PolyhedronKind kind;
     double loose;
@@ -79,14 +103,15 @@ TEST_CASE("Literature: poured frictional tetrahedra, cubes and octahedra near th
 // 0.67 (cubes) and 0.64 (octahedra); frictionless jamming reaches at least that (for spheres both
 // give 0.64). The hard-particle Monte Carlo compression of Haji-Akbari et al. 2009 (Nature
 // 462:773) packs disordered tetrahedra to 0.7858, an upper bound for a finite-rate DEM jam.
-TEST_CASE("Literature: frictionless tetrahedra, cubes and octahedra jam above the vibrated dice", "[packing][literature][slow][.]") {
+TEST_CASE("Literature: frictionless tetrahedra / cubes / octahedra jam above the vibrated dice", "[packing][literature][slow][.]") {
   struct Case {
     PolyhedronKind kind;
     double vibrated;
   };
   const Case c = GENERATE(Case{PolyhedronKind::tetrahedron, 0.64}, Case{PolyhedronKind::hexahedron_1, 0.67},
                           Case{PolyhedronKind::octahedron_1, 0.64});
-  const CompactionResult r = jam_periodic(one_shape(make_polyhedron(c.kind), std::string(name(c.kind))), 400, 9);
+  const CompactionResult r = jam_periodic(one_shape(make_polyhedron(c.kind), std::string(name(c.kind))), 400, 9,
+                                          polyhedra_start);
   WARN(name(c.kind) << " jammed (periodic): phi " << r.packing_fraction << " (vibrated dice " << c.vibrated
                     << "), " << r.steps << " steps, " << r.wall_seconds << " s, max overlap "
                     << r.overlaps.max_relative);
@@ -99,7 +124,7 @@ TEST_CASE("Literature: frictionless tetrahedra, cubes and octahedra jam above th
 // et al. 2005, PRL 94:198001, measure 0.74 with M&M's candies). Finite-rate DEM compaction jams
 // below the slow Lubachevsky-Stillinger limit, as it does for spheres (0.636 against 0.64).
 TEST_CASE("Literature: frictionless ellipsoids 1.25:1:0.8 jam near 0.735", "[packing][literature][slow][.]") {
-  const CompactionResult r = jam_periodic(one_shape(Ellipsoid(1.25, 1.0, 0.8), "ellipsoid 1.25:1:0.8"), 400, 9);
+  const CompactionResult r = jam_periodic(one_shape(Ellipsoid(1.25, 1.0, 0.8), "ellipsoid 1.25:1:0.8"), 400, 9, 0.25);
   WARN("ellipsoids 1.25:1:0.8 jammed (periodic): phi " << r.packing_fraction << " (Donev 0.735), " << r.steps
                                                         << " steps, " << r.wall_seconds << " s");
   CHECK(r.status == CompactionStatus::jammed);
@@ -111,11 +136,11 @@ TEST_CASE("Literature: frictionless ellipsoids 1.25:1:0.8 jam near 0.735", "[pac
 // the walled examples).
 TEST_CASE("Literature: cement octahedra and the nine-polyhedra mix jam in a periodic box (value reported)",
           "[packing][literature][slow][.]") {
-  const CompactionResult cement = jam_periodic(cement_octahedron_set({}, SizeMeasure::volume_equivalent_diameter), 400, 9);
+  const CompactionResult cement = jam_periodic(cement_octahedron_set({}, SizeMeasure::volume_equivalent_diameter), 400, 9, polyhedra_start);
   WARN("cement octahedra jammed (periodic): phi " << cement.packing_fraction << ", " << cement.steps << " steps, "
                                                    << cement.wall_seconds << " s");
   const CompactionResult nine =
-      jam_periodic(nine_polyhedra_set(Table2Column::revised, SizeMeasure::volume_equivalent_diameter), 400, 9);
+      jam_periodic(nine_polyhedra_set(Table2Column::revised, SizeMeasure::volume_equivalent_diameter), 400, 9, polyhedra_start);
   WARN("nine polyhedra (revised) jammed (periodic): phi " << nine.packing_fraction << ", " << nine.steps
                                                            << " steps, " << nine.wall_seconds << " s");
   CHECK(cement.status == CompactionStatus::jammed);

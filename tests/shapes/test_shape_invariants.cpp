@@ -43,7 +43,7 @@ grainpack::ConvexPolyhedron make_shape() {
   return grainpack::random_octahedron(rng, 2.0);
 }
 template <>
-Capsule make_shape() { return Capsule(0.8, 0.4); }
+Capsule make_shape() { return Capsule{0.8, 0.4}; }
 
 }  // namespace
 
