@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Packing fractions of polyhedra and ellipsoids against the literature (the table "Packing
 // fractions from the literature" of the reference notes): poured frictional beds and frictionless
-// jamming in a periodic box, so that no wall zone lowers the value. Hidden ([slow][.]): about a
-// minute each in Release; run them with `packing_tests "[literature]"`.
+// jamming in a periodic box, so that no wall zone lowers the value. Hidden ([slow][.]): one to
+// several minutes each in Release; run them with `packing_tests "[literature]"`.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -61,8 +61,8 @@ CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigne
 }
 
 /// `count` particles poured under gravity onto a floor, sides periodic (7 x 7 mm), friction 0.5
-/// (plastic dice on each other, about 0.4-0.5); the core slab two diameters from the floor and
-/// the surface.
+/// (a rough grain; plastic dice are about 0.3-0.4); the core slab two diameters from the floor
+/// and the surface.
 template <Shape S>
 DepositionResult pour(const ShapeSet<S>& set, std::size_t count, unsigned seed) {
   const Material dice{.density = 1200.0, .restitution = 0.5, .friction = 0.5};
