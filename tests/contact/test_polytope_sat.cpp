@@ -93,6 +93,50 @@ TEST_CASE("polytope SAT: exact against the convex hull of vertex differences", "
   CHECK(edge_edge > 3);  // the edge-edge axes are exercised, not only faces
 }
 
+TEST_CASE("collide: a pair hint changes no result and remembers face and edge separations", "[contact]") {
+  // Pairs drift in small steps through separation and contact, as candidate pairs do in a DEM;
+  // every call with the hint must give the bits of the call without it.
+  Rng rng(13);
+  const ConvexPolyhedron shapes[] = {make_polyhedron(PolyhedronKind::tetrahedron), make_polyhedron(PolyhedronKind::hexahedron_1),
+                                     make_polyhedron(PolyhedronKind::octahedron_1), random_octahedron(rng, 1.0)};
+  int face_a = 0, face_b = 0, edge_pair = 0, overlaps = 0;
+  for (int sequence = 0; sequence < 240; ++sequence) {
+    const ConvexPolyhedron& a = shapes[sequence % 4];
+    const ConvexPolyhedron& b = shapes[(sequence / 4) % 4];
+    const double reach = a.bounding_radius() + b.bounding_radius();
+    Pose pa, pb;
+    pa.orientation = random_orientation(rng);
+    pb.orientation = random_orientation(rng);
+    pb.position = random_unit_vector(rng) * uniform(rng, 0.4, 0.95) * reach;
+    PairHint hint;
+    for (int step = 0; step < 25; ++step) {
+      pb.position += random_unit_vector(rng) * (0.01 * reach);
+      pb.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(0.02, random_unit_vector(rng))) * pb.orientation).normalized();
+      const Contact plain = collide(a, pa, b, pb);
+      const Contact hinted = collide(a, pa, b, pb, {}, &hint);
+      REQUIRE(hinted.status == plain.status);
+      CHECK(hinted.depth == plain.depth);
+      CHECK(hinted.normal == plain.normal);
+      CHECK(hinted.point == plain.point);
+      if (plain.status == ContactStatus::overlap) {
+        ++overlaps;
+        CHECK(hint.separating_axis == -1);
+      }
+      const int faces_a = static_cast<int>(a.faces().size()), faces_b = static_cast<int>(b.faces().size());
+      if (hint.separating_axis >= 0) {
+        if (hint.separating_axis < faces_a) ++face_a;
+        else if (hint.separating_axis < faces_a + faces_b) ++face_b;
+        else ++edge_pair;
+      }
+    }
+  }
+  CHECK(overlaps > 100);
+  // Every kind of remembered axis occurs, so each hint path above was compared.
+  CHECK(face_a > 50);
+  CHECK(face_b > 50);
+  CHECK(edge_pair > 50);
+}
+
 TEST_CASE("polytope SAT: size limits send large polytopes elsewhere", "[contact]") {
   Rng rng(13);
   std::vector<Vec3> points;

@@ -136,6 +136,14 @@ void check_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, double a
   GRAINPACK_FUZZ_REQUIRE(c.status == ContactStatus::separated ||
                          c.status == ContactStatus::overlap || c.status == ContactStatus::failed);
   GRAINPACK_FUZZ_REQUIRE(finite(c));
+  // A pair hint, even one naming an axis that never separated this pair (or none at all), gives
+  // the same bits: an axis only ends the test when it shows a gap.
+  for (const int axis : {0, 3, 7, 11, 17, 30, 77, 150, 100000}) {
+    PairHint hint{axis};
+    const Contact hinted = collide(a, pa, b, pb, {}, &hint);
+    GRAINPACK_FUZZ_REQUIRE(hinted.status == c.status && hinted.depth == c.depth && hinted.normal == c.normal &&
+                           hinted.point == c.point);
+  }
   if (!pa.position.allFinite() || !pb.position.allFinite()) {
     GRAINPACK_FUZZ_REQUIRE(c.status == ContactStatus::separated);
     return;

@@ -43,19 +43,23 @@ ShapeSet<S> one_shape(const S& shape, const std::string& name) {
 }
 
 /// `count` particles inserted at packing fraction `start` into a periodic cube, compacted without
-/// friction until jammed (strain 2e-5 per step, as the sphere test that gives 0.636).
+/// friction until jammed (by default at strain 2e-5 per step, as the sphere test that gives
+/// 0.636). No local damping: Cundall's damping opposes each particle's motion by a fraction of
+/// |F|, a friction of its own, and jams lower (tetrahedra, 400: 0.594 at local_damping 0.1,
+/// 0.607 at 0).
 template <Shape S>
-CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigned seed, double start) {
-  const Material frictionless{.restitution = 0.3, .friction = 0.0};
+CompactionResult jam_periodic(const ShapeSet<S>& set, std::size_t count, unsigned seed, double start,
+                              double strain_per_step = 2e-5) {
+  const Material smooth{.restitution = 0.3, .friction = 0.0};
   Rng rng(seed);
   auto particles = sample_particles(set, one_millimetre, count, rng);
   double volume = 0.0;
   for (const auto& p : particles) volume += p.volume;
   const Container box{Vec3::Zero(), Vec3::Constant(std::cbrt(volume / start)), {true, true, true}};
-  World<S> world(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, box), {frictionless});
+  World<S> world(with_container(WorldDef{.gravity = Vec3::Zero()}, box), {smooth});
   insert_random(world, box, std::move(particles), rng);
   CompactionOptions options;
-  options.strain_per_step = 2e-5;
+  options.strain_per_step = strain_per_step;
   options.progress = progress_on_stderr(set.kind(0).name);
   return compact(world, box, options);
 }
@@ -102,18 +106,31 @@ TEST_CASE("Literature: poured frictional tetrahedra / cubes / octahedra settle b
   CHECK(r.packing_fraction <= c.vibrated);
 }
 
-// Frictionless jamming: Baker & Kudrolli's vibrated dice (frictional) reach 0.64 (tetrahedra),
-// 0.67 (cubes) and 0.64 (octahedra); frictionless jamming reaches at least that, within 0.02
-// (for spheres both give 0.64). The hard-particle Monte Carlo compression of Haji-Akbari et al.
-// 2009 (Nature 462:773) packs disordered tetrahedra to 0.7858, an upper bound for a finite-rate
-// DEM jam.
+// Ellipsoids 1.25:1:0.8 poured: the literature table has no loose value for them. Reported,
+// between random loose packing of spheres (0.55, Onoda & Liniger 1990: near-spherical
+// ellipsoids pack at least as densely as spheres) and their frictionless jam (0.735).
+TEST_CASE("Literature: poured frictional ellipsoids 1.25:1:0.8 settle between loose spheres and their jam",
+          "[packing][literature][slow][.]") {
+  const DepositionResult r = pour(one_shape(Ellipsoid(1.25, 1.0, 0.8), "ellipsoid 1.25:1:0.8"), 500, 5);
+  WARN("ellipsoids 1.25:1:0.8 poured: core phi " << r.packing_fraction << ", bulk " << r.bulk_packing_fraction
+                                                 << ", " << r.steps << " steps, " << r.wall_seconds << " s");
+  CHECK(r.status == DepositionStatus::settled);
+  CHECK(r.packing_fraction >= 0.55);
+  CHECK(r.packing_fraction <= 0.735);
+}
+
+// Frictionless jamming of cubes and octahedra: Baker & Kudrolli's vibrated dice (frictional)
+// reach 0.67 (cubes) and 0.64 (octahedra); frictionless jamming reaches at least that, within
+// 0.02 (for spheres both give 0.64). The hard-particle Monte Carlo compression of Haji-Akbari et
+// al. 2009 (Nature 462:773) packs disordered tetrahedra to 0.7858, an upper bound for a
+// finite-rate DEM jam.
 template <class Report>
-void check_jam_above_vibrated(PolyhedronKind kind, double vibrated, Report&& report) {
+void check_jam(PolyhedronKind kind, double reference, double strain_per_step, Report&& report) {
   const CompactionResult r = jam_periodic(one_shape(make_polyhedron(kind), std::string(name(kind))), 400, 9,
-                                          polyhedra_start);
+                                          polyhedra_start, strain_per_step);
   report(r);
   CHECK(r.status == CompactionStatus::jammed);
-  CHECK(r.packing_fraction >= vibrated - 0.02);
+  CHECK(r.packing_fraction >= reference - 0.02);
   CHECK(r.packing_fraction <= 0.7858);
 }
 
@@ -123,19 +140,21 @@ TEST_CASE("Literature: frictionless cubes / octahedra jam above the vibrated dic
     double vibrated;
   };
   const Case c = GENERATE(Case{PolyhedronKind::hexahedron_1, 0.67}, Case{PolyhedronKind::octahedron_1, 0.64});
-  check_jam_above_vibrated(c.kind, c.vibrated, [&](const CompactionResult& r) {
+  check_jam(c.kind, c.vibrated, 2e-5, [&](const CompactionResult& r) {
     WARN(name(c.kind) << " jammed (periodic): phi " << r.packing_fraction << " (vibrated dice " << c.vibrated
                       << "), " << r.steps << " steps, " << r.wall_seconds << " s, max overlap "
                       << r.overlaps.max_relative);
   });
 }
 
-// Known deviation, open: tetrahedra jam at 0.594 under this protocol (84,520 steps), below the
-// vibrated dice. Suspected: the compaction's overlap pauses, set by the deep vertex-into-face
-// overlaps of sharp tips, end it before the structure is jammed. [!mayfail] keeps it reported.
-TEST_CASE("Literature: frictionless tetrahedra jam above the vibrated dice", "[packing][literature][slow][.][!mayfail]") {
-  check_jam_above_vibrated(PolyhedronKind::tetrahedron, 0.64, [](const CompactionResult& r) {
-    WARN("tetrahedra jammed (periodic): phi " << r.packing_fraction << " (vibrated dice 0.64), " << r.steps
+// Tetrahedra do not reach the vibrated dice without thermal motion: the athermal jamming of soft
+// frictionless tetrahedra (Smith, Alam & Fisher 2010, PRE 82:051304) has its large-system
+// threshold at 0.62, below the dice (0.64). Their rotations relax slowest, so the jam depends on
+// the rate (400 tetrahedra: 0.607 at strain 2e-5 per step, 0.616 at 5e-6): this one runs at
+// 5e-6 and comes within 0.02 of 0.62, as the others do of theirs.
+TEST_CASE("Literature: frictionless tetrahedra jam near the athermal threshold", "[packing][literature][slow][.]") {
+  check_jam(PolyhedronKind::tetrahedron, 0.62, 5e-6, [](const CompactionResult& r) {
+    WARN("tetrahedra jammed (periodic): phi " << r.packing_fraction << " (Smith et al. 0.62), " << r.steps
                                               << " steps, " << r.wall_seconds << " s, max overlap "
                                               << r.overlaps.max_relative);
   });

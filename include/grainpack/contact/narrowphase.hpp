@@ -301,14 +301,15 @@ Contact sphere_convex(const Sphere& a, const Pose& pa, const B& b, const Pose& p
 
 /// Two polytopes by the separating-axis test, in A's body frame.
 template <Polytope A, Polytope B>
-Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bool& handled) {
+Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bool& handled,
+                      int* separating_axis) {
   Contact contact;
   handled = false;
   if (!sat_fits(a) || !sat_fits(b)) return contact;
   const Mat3 ra = pa.orientation.toRotationMatrix();
   const Mat3 r = ra.transpose() * pb.orientation.toRotationMatrix();
   const Vec3 t = ra.transpose() * (pb.position - pa.position);
-  const SatResult sat = polytope_sat_local(a, b, r, t);
+  const SatResult sat = polytope_sat_local(a, b, r, t, separating_axis);
   if (!sat.valid) return contact;
   handled = true;
   if (sat.separated) return contact;
@@ -335,6 +336,12 @@ Contact general_collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
 
 }  // namespace detail
 
+/// Memory of one pair between collide() calls. Two Polytopes keep the axis that last separated
+/// them (detail::polytope_sat_local); other pairs leave it alone.
+struct PairHint {
+  int separating_axis = -1;
+};
+
 /// Contact between shape A at pose pa and shape B at pose pb, in the world frame.
 ///
 /// Order of work: (1) bounding-sphere rejection, |pb - pa| >= r_A + r_B -> separated, exact and
@@ -351,9 +358,12 @@ Contact general_collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
 /// Polytopes: the centre of the contact patch, polytope_contact_point_local); or separated;
 /// or failed when a method did not converge (depth, normal and point then hold its best
 /// estimate, never NaN). Never throws; the exact paths never allocate (libccd's EPA does).
+///
+/// `hint`, when given, is what collide() remembers about this pair between calls (a DEM keeps one
+/// per candidate pair): it makes separated polytope pairs cheaper and never changes the result.
 template <Shape A, Shape B>
 Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
-                const NarrowphaseSettings& settings = {}) {
+                const NarrowphaseSettings& settings = {}, PairHint* hint = nullptr) {
   const double reach = a.bounding_radius() + b.bounding_radius();
   if (!((pb.position - pa.position).squaredNorm() < reach * reach)) return {};
 
@@ -371,7 +381,8 @@ Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
     return detail::swapped(detail::sphere_convex(b, pb, a, pa, settings));
   } else if constexpr (Polytope<A> && Polytope<B>) {
     bool handled = false;
-    const Contact contact = detail::polytope_pair(a, pa, b, pb, handled);
+    const Contact contact =
+        detail::polytope_pair(a, pa, b, pb, handled, hint != nullptr ? &hint->separating_axis : nullptr);
     if (handled) return contact;
     return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
   } else {

@@ -113,17 +113,16 @@ double sat_face_offset(const P& p, std::size_t f) {
   }
 }
 
-/// Do the Gauss-map arcs a-b and c-d (unit normals) cross? b_x_a = b x a, d_x_c = d x c.
-/// Gregorius 2013: the two arcs lie on opposite sides of each other's great circle, in the same
-/// hemisphere.
+/// Do the Gauss-map arcs a-b and c-d (unit normals) cross? From the triple products
+/// cba = c . (b x a), dba = d . (b x a), adc = a . (d x c), bdc = b . (d x c) (Gregorius 2013):
+/// the two arcs lie on opposite sides of each other's great circle, in the same hemisphere.
+inline bool is_minkowski_face(double cba, double dba, double adc, double bdc) {
+  return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
+}
+/// The same for the arcs themselves; b_x_a = b x a, d_x_c = d x c.
 inline bool is_minkowski_face(const Vec3& a, const Vec3& b, const Vec3& b_x_a, const Vec3& c,
                               const Vec3& d, const Vec3& d_x_c) {
-  const double cba = c.dot(b_x_a);
-  const double dba = d.dot(b_x_a);
-  if (!(cba * dba < 0.0)) return false;  // most pairs fail here: skip the other two products
-  const double adc = a.dot(d_x_c);
-  const double bdc = b.dot(d_x_c);
-  return adc * bdc < 0.0 && cba * bdc > 0.0;
+  return is_minkowski_face(c.dot(b_x_a), d.dot(b_x_a), a.dot(d_x_c), b.dot(d_x_c));
 }
 
 /// Which pair of features gave the minimum: a face of A (B's deepest vertices against it), a
@@ -141,10 +140,33 @@ struct SatResult {
   SatEdge edge_a{}, edge_b{};   // the edges, for edge_pair
 };
 
+/// The gap of D along the cross product of an edge of A (faces na0, na1; direction_a = na1 x na0;
+/// a vertex pa) and an edge of B (direction_b in the negated Gauss map; a vertex pb), when their
+/// Gauss-map arcs cross: only then is the axis a face normal of D and pa, pb its support points.
+/// cba, dba: the arc ends of B against direction_a. False when the pair is no face of D.
+inline bool edge_pair_gap(const Vec3& na0, const Vec3& na1, const Vec3& direction_a, double cba, double dba,
+                          const Vec3& direction_b, const Vec3& pa, const Vec3& pb, double& gap, Vec3& axis) {
+  if (!(cba * dba < 0.0)) return false;  // most pairs fail here: skip the other two products
+  if (!is_minkowski_face(cba, dba, na0.dot(direction_b), na1.dot(direction_b))) return false;
+  axis = direction_a.cross(direction_b);
+  const double length = axis.norm();
+  if (!(length > 1e-12 * direction_a.norm() * direction_b.norm())) return false;
+  axis /= length;
+  if (axis.dot(pa) < 0.0) axis = -axis;  // outward from A: A's centroid is interior
+  gap = axis.dot(pa - pb);
+  return true;
+}
+
 /// Separating-axis test of polytope A (at the origin of its frame, identity rotation) against
 /// polytope B given in A's frame by rotation `r` and centroid `t`.
+///
+/// `separating_axis`, when given, remembers the axis that last proved the pair apart (faces of
+/// A, then faces of B, then edge pairs numbered i * (edges of B) + j; -1 none) and is tried
+/// first: a candidate pair that was apart usually still is, along the same axis. The result is
+/// the same with or without it: any axis with a gap proves separation, and the overlap case
+/// runs the full test.
 template <Polytope A, Polytope B>
-SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t) {
+SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t, int* separating_axis = nullptr) {
   SatResult result;
   const auto& va = a.vertices();
   const auto& vb_body = b.vertices();
@@ -168,32 +190,85 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     if (reach_a < reach_b) return result;
   }
 
-  double best = std::numeric_limits<double>::infinity();
-  Vec3 best_axis = Vec3::UnitX();
-
-  // Face normals of A: h_D(n) = o_A - min_vB n . vB.
-  for (std::size_t f = 0; f < count_fa; ++f) {
+  // h_D(n) = o_A - min_vB n . vB for A's face f.
+  const auto face_a_gap = [&](std::size_t f) {
     const Vec3 n = na[f];
     double lowest = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < count_vb; ++i) lowest = std::min(lowest, n.dot(vb[i]));
-    const double h = sat_face_offset(a, f) - lowest;
-    if (h < 0.0) return result;
+    return sat_face_offset(a, f) - lowest;
+  };
+  // B's face normal m in A's frame; u = -m, h_D(u) = o_B + m . t - min_vA m . vA.
+  const auto face_b_normal = [&](std::size_t f) { return Vec3(r * Vec3(nb_body[f])); };
+  const auto face_b_gap = [&](std::size_t f, const Vec3& m) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < count_va; ++i) lowest = std::min(lowest, m.dot(Vec3(va[i])));
+    return sat_face_offset(b, f) + m.dot(t) - lowest;
+  };
+  std::array<SatEdge, sat_max_edges> ea;
+  std::array<SatEdge, sat_max_edges> eb;
+  int count_ea = -2, count_eb = -2;  // -2: not listed yet
+  const auto list_edges = [&] {
+    if (count_ea == -2) {
+      count_ea = sat_edges(a, ea);
+      count_eb = sat_edges(b, eb);
+    }
+    return count_ea >= 0 && count_eb >= 0;
+  };
+  const auto remember = [&](std::size_t axis) {
+    if (separating_axis != nullptr) *separating_axis = static_cast<int>(axis);
+  };
+
+  if (separating_axis != nullptr && *separating_axis >= 0) {
+    const auto hint = static_cast<std::size_t>(*separating_axis);
+    if (hint < count_fa) {
+      if (face_a_gap(hint) < 0.0) return result;
+    } else if (hint < count_fa + count_fb) {
+      const std::size_t f = hint - count_fa;
+      if (face_b_gap(f, face_b_normal(f)) < 0.0) return result;
+    } else if (list_edges() && count_eb > 0) {
+      const std::size_t pair = hint - count_fa - count_fb;
+      const auto i = static_cast<int>(pair / static_cast<std::size_t>(count_eb));
+      const auto j = static_cast<int>(pair % static_cast<std::size_t>(count_eb));
+      if (i < count_ea) {
+        const Vec3 na0 = na[ea[i].face0], na1 = na[ea[i].face1];
+        const Vec3 direction_a = na1.cross(na0);
+        const Vec3 nb0 = face_b_normal(eb[j].face0), nb1 = face_b_normal(eb[j].face1);
+        double gap = 0.0;
+        Vec3 axis;
+        if (edge_pair_gap(na0, na1, direction_a, -nb0.dot(direction_a), -nb1.dot(direction_a),
+                          nb1.cross(nb0), va[ea[i].vertex0], vb[eb[j].vertex0], gap, axis) &&
+            gap < 0.0) {
+          return result;
+        }
+      }
+    }
+  }
+
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_axis = Vec3::UnitX();
+
+  for (std::size_t f = 0; f < count_fa; ++f) {
+    const double h = face_a_gap(f);
+    if (h < 0.0) {
+      remember(f);
+      return result;
+    }
     if (h < best) {
       best = h;
-      best_axis = n;
+      best_axis = na[f];
       result.feature = SatFeature::face_of_a;
       result.face = static_cast<int>(f);
     }
   }
-  // Negated face normals of B: u = -m, h_D(u) = o_B + m . t - min_vA m . vA.
   std::array<Vec3, sat_max_faces> nb;
   for (std::size_t f = 0; f < count_fb; ++f) {
-    const Vec3 m = r * Vec3(nb_body[f]);
+    const Vec3 m = face_b_normal(f);
     nb[f] = m;
-    double lowest = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < count_va; ++i) lowest = std::min(lowest, m.dot(Vec3(va[i])));
-    const double h = sat_face_offset(b, f) + m.dot(t) - lowest;
-    if (h < 0.0) return result;
+    const double h = face_b_gap(f, m);
+    if (h < 0.0) {
+      remember(count_fa + f);
+      return result;
+    }
     if (h < best) {
       best = h;
       best_axis = -m;
@@ -203,35 +278,34 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
   }
 
   // Edge pairs whose Gauss-map arcs cross.
-  std::array<SatEdge, sat_max_edges> ea;
-  std::array<SatEdge, sat_max_edges> eb;
-  const int count_ea = sat_edges(a, ea);
-  const int count_eb = sat_edges(b, eb);
-  if (count_ea < 0 || count_eb < 0) {
+  if (!list_edges()) {
     result.valid = false;
     return result;
   }
   // B's Gauss map is negated for D = A - B; its arc ends are -c, -d and (-d) x (-c) = d x c.
-  std::array<Vec3, sat_max_edges> arc_start_b, arc_end_b, direction_b;  // contiguous for the loop
-  for (int j = 0; j < count_eb; ++j) {
-    arc_start_b[j] = -nb[eb[j].face0];
-    arc_end_b[j] = -nb[eb[j].face1];
-    direction_b[j] = nb[eb[j].face1].cross(nb[eb[j].face0]);
-  }
+  std::array<Vec3, sat_max_edges> direction_b;  // contiguous for the loop
+  for (int j = 0; j < count_eb; ++j) direction_b[j] = nb[eb[j].face1].cross(nb[eb[j].face0]);
   for (int i = 0; i < count_ea; ++i) {
     const Vec3 na0 = na[ea[i].face0];
     const Vec3 na1 = na[ea[i].face1];
     const Vec3 direction_a = na1.cross(na0);
     const Vec3 pa = va[ea[i].vertex0];
+    // c . (b x a) and d . (b x a) with c, d = -nb take one product per face of B, not two per
+    // edge: the same bits, as negation is exact.
+    std::array<double, sat_max_faces> side;
+    for (std::size_t f = 0; f < count_fb; ++f) side[f] = -nb[f].dot(direction_a);
     for (int j = 0; j < count_eb; ++j) {
-      if (!is_minkowski_face(na0, na1, direction_a, arc_start_b[j], arc_end_b[j], direction_b[j])) continue;
-      Vec3 axis = direction_a.cross(direction_b[j]);
-      const double length = axis.norm();
-      if (!(length > 1e-12 * direction_a.norm() * direction_b[j].norm())) continue;
-      axis /= length;
-      if (axis.dot(pa) < 0.0) axis = -axis;  // outward from A: A's centroid is interior
-      const double h = axis.dot(pa - vb[eb[j].vertex0]);
-      if (h < 0.0) return result;
+      double h = 0.0;
+      Vec3 axis;
+      if (!edge_pair_gap(na0, na1, direction_a, side[eb[j].face0], side[eb[j].face1], direction_b[j], pa,
+                         vb[eb[j].vertex0], h, axis)) {
+        continue;
+      }
+      if (h < 0.0) {
+        remember(count_fa + count_fb + static_cast<std::size_t>(i) * static_cast<std::size_t>(count_eb) +
+                 static_cast<std::size_t>(j));
+        return result;
+      }
       if (h < best) {
         best = h;
         best_axis = axis;
@@ -241,6 +315,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
       }
     }
   }
+  if (separating_axis != nullptr) *separating_axis = -1;  // touching: no axis to try next time
   result.separated = !(best > 0.0);
   result.depth = best;
   result.axis = best_axis;

@@ -50,7 +50,8 @@ struct WorldDef {
   bool allow_tension = true;  ///< false clips the normal force at 0 (see HertzMindlin)
   /// Cundall's non-viscous local damping (Cundall 1987; Yade's NewtonIntegrator): each force and
   /// torque component is reduced by damping |F_i| when it drives the motion. In [0, 1); 0 off.
-  /// For quasi-static packing only: it is not a physical dissipation.
+  /// For quasi-static packing only: it is not a physical dissipation, and it resists
+  /// rearrangement like a friction (frictionless jams stop lower with it; see the README).
   double local_damping = 0.0;
   /// Periodic axes and their period [lower, upper); non-periodic axes are unbounded (add walls).
   /// Along a periodic axis the period must exceed 4 (1 + neighbor_skin) x the largest bounding
@@ -652,6 +653,7 @@ class World {
   struct PairState {
     std::uint32_t a = 0, b = 0;  // local indices in the two types
     bool touching = false;
+    PairHint hint{};  // narrowphase speed only, not in checkpoints; in the padding before overlap
     double overlap = 0.0;
     Vec3 history = Vec3::Zero();
     Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
@@ -879,6 +881,7 @@ class World {
           e.point = prior.point;
           e.normal = prior.normal;
           e.force = prior.force;
+          e.hint = prior.hint;
         }
       }
     }
@@ -1147,7 +1150,7 @@ class World {
         continue;
       }
       const Contact c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j],
-                                Pose{xb, b.orientation[j]}, def_.narrowphase);
+                                Pose{xb, b.orientation[j]}, def_.narrowphase, &e.hint);
       if (c.status == ContactStatus::failed) ++narrowphase_failures_;
       if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
         e.separate();
