@@ -17,6 +17,7 @@
 #include "grainpack/contact/contact.hpp"
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "support/test_shapes.hpp"
 
 namespace grainpack::testing {
 
@@ -133,25 +134,8 @@ class OpaqueEllipsoid {
   Vec3 axes_;
 };
 
-/// A host shape: capsule along body z (segment half-length h, radius r), own support function.
-class Capsule {
- public:
-  Capsule(double half_length, double radius) : h_(half_length), r_(radius) {}
-  Vec3 support(const Vec3& d) const {
-    const double n = d.norm();
-    const Vec3 round = n > 0.0 ? Vec3(d * (r_ / n)) : Vec3::Zero();
-    return Vec3(0, 0, d.z() >= 0.0 ? h_ : -h_) + round;
-  }
-  double volume() const { return std::numbers::pi * r_ * r_ * (2 * h_ + 4.0 / 3.0 * r_); }
-  double surface_area() const { return 1.0; }
-  Mat3 unit_density_inertia() const { return Mat3::Identity(); }
-  double bounding_radius() const { return h_ + r_; }
-  double half_length() const { return h_; }
-  double radius() const { return r_; }
-
- private:
-  double h_, r_;
-};
+/// A host shape with its own support function only (no Polytope, no ellipsoid axes).
+using grainpack_test::Capsule;
 
 inline Eigen::Quaterniond random_orientation(Rng& rng) {
   const Eigen::Vector4d q = random_unit_quaternion_wxyz(rng);

@@ -89,7 +89,7 @@ TEST_CASE("ccd: the support budget ends EPA with status failed, never a hang", "
   short_gjk.gjk_max_iterations = 1;
   Pose pb;
   pb.position = Vec3(0.999, 0.0, 0.0);
-  const Capsule cap(0.3, 0.2);
+  const Capsule cap{0.3, 0.2};
   pb.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Vec3(1, 1, 0).normalized()));
   const Contact capped = collide(cap, Pose{}, cap, pb, short_gjk);
   CHECK(capped.status != ContactStatus::overlap);
@@ -98,7 +98,7 @@ TEST_CASE("ccd: the support budget ends EPA with status failed, never a hang", "
 }
 
 TEST_CASE("ccd: sphere centre inside a host shape uses EPA of the point plus the radius", "[contact]") {
-  const Capsule cap(0.5, 0.2);
+  const Capsule cap{0.5, 0.2};
   const Sphere s(0.1);
   Pose ps;
   ps.position = Vec3(0.05, 0.0, 0.2);  // inside, 0.15 from the cylinder wall

@@ -102,7 +102,7 @@ TEST_CASE("collide: coincident centres give a finite full-depth contact", "[cont
   const ReferenceContact ref = support_reference(e, Pose{}, e, rotated);
   CHECK(ellipsoids.depth == Approx(ref.depth).epsilon(1e-6));
 
-  const Capsule capsule(0.5, 0.25);
+  const Capsule capsule{0.5, 0.25};
   const Contact capsules = collide(capsule, Pose{}, capsule, rotated);
   CHECK(capsules.status != ContactStatus::separated);
   CHECK(finite(capsules));
@@ -198,7 +198,7 @@ TEST_CASE("collide: sphere against ellipsoid uses the exact pair path", "[contac
 TEST_CASE("collide: a host capsule works through the general path", "[contact]") {
   // Capsule-capsule reference: segment-segment distance minus both radii.
   Rng rng(7);
-  const Capsule cap(0.4, 0.2);
+  const Capsule cap{0.4, 0.2};
   const auto segment_distance = [](Vec3 p1, Vec3 q1, Vec3 p2, Vec3 q2) {
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= 400; ++i) {  // dense enough with a golden-section refine

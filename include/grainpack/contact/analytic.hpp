@@ -40,6 +40,9 @@ inline Contact sphere_sphere(double radius_a, const Vec3& pa, double radius_b, c
   contact.normal = distance > 0.0 ? Vec3(scaled / scaled_norm) : Vec3(Vec3::UnitX());
   // Midway between A's deepest point pa + ra n and B's deepest point pb - rb n.
   contact.point = 0.5 * (pa + pb + (radius_a - radius_b) * contact.normal);
+  if (!contact.point.allFinite()) {  // pa + pb overflowed: coordinates beyond 1e308 / 2
+    contact.point = midpoint(pa + radius_a * contact.normal, pb - radius_b * contact.normal);
+  }
   return contact;
 }
 

@@ -158,7 +158,7 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
                     const Vec3& pb, double scale, NarrowphaseMethod method,
                     const NarrowphaseSettings& settings) {
   Contact contact;
-  const Vec3 origin = 0.5 * (pa + pb);
+  const Vec3 origin = midpoint(pa, pb);
   const double inv_scale = 1.0 / scale;
   CcdBudget budget;
   budget.limit = 2ul * std::max(2u, settings.max_support_calls / 2u);
@@ -200,7 +200,7 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
     contact.normal = n;
     const Vec3 deepest_a = world_support(a, ra, pa, n);
     const Vec3 deepest_b = world_support(b, rb, pb, Vec3(-n));
-    contact.point = 0.5 * (deepest_a + deepest_b);
+    contact.point = midpoint(deepest_a, deepest_b);
     // MPR's depth is along the centre line by design (measurement only): not checked.
     if (method == NarrowphaseMethod::mpr && line.squaredNorm() > 1e-20) return contact;
     // EPA's own bound is h_D(n) - depth < epa_tolerance / depth (squared stop test); on smooth

@@ -46,6 +46,13 @@ inline double contact_patch_weight(double below, double deepest) {
   return relative * relative;
 }
 
+/// (a + b) / 2, or a + (b - a) / 2 where a + b overflows (coordinates beyond half the largest
+/// double); the first form wherever it is finite, so that results keep their bits.
+inline Vec3 midpoint(const Vec3& a, const Vec3& b) {
+  const Vec3 mean = 0.5 * (a + b);
+  return mean.allFinite() ? mean : Vec3(a + 0.5 * (b - a));
+}
+
 }  // namespace detail
 
 }  // namespace grainpack

@@ -232,7 +232,7 @@ inline Contact ellipsoid_pair_contact(const EllipsoidForm& a, const EllipsoidFor
   };
   const Vec3 deepest_a = a.position + support_offset(a.q);
   const Vec3 deepest_b = b.position - support_offset(b.q);
-  contact.point = 0.5 * (deepest_a + deepest_b);
+  contact.point = midpoint(deepest_a, deepest_b);
   return contact;
 }
 

@@ -259,7 +259,7 @@ Contact sphere_convex(const Sphere& a, const Pose& pa, const B& b, const Pose& p
     contact.depth = radius - gjk.distance;
     contact.normal = n;
     const Vec3 nearest_b = pa.position + n * gjk.distance;
-    contact.point = 0.5 * (pa.position + radius * n + nearest_b);
+    contact.point = midpoint(pa.position + radius * n, nearest_b);
     return contact;
   }
   // Centre inside B (or within 1e-12 L of its surface).
