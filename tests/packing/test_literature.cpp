@@ -107,8 +107,9 @@ TEST_CASE("Literature: poured frictional tetrahedra / cubes / octahedra settle b
 }
 
 // Ellipsoids 1.25:1:0.8 poured: the literature table has no loose value for them. Reported,
-// between random loose packing of spheres (0.55, Onoda & Liniger 1990: near-spherical
-// ellipsoids pack at least as densely as spheres) and their frictionless jam (0.735).
+// between the random loose packing of spheres (0.55, Onoda & Liniger 1990; near-spherical
+// ellipsoids pack at least as densely as spheres, Donev et al. 2004) and their frictionless
+// jam (0.735).
 TEST_CASE("Literature: poured frictional ellipsoids 1.25:1:0.8 settle between loose spheres and their jam",
           "[packing][literature][slow][.]") {
   const DepositionResult r = pour(one_shape(Ellipsoid(1.25, 1.0, 0.8), "ellipsoid 1.25:1:0.8"), 500, 5);
