@@ -129,6 +129,16 @@ bool finite(const Contact& c) {
   return std::isfinite(c.depth) && c.normal.allFinite() && c.point.allFinite();
 }
 
+/// The smallest length of a shape: an ellipsoid's shortest semi-axis, else its size.
+template <class S>
+double thinnest_size(const S& s) {
+  if constexpr (requires { s.semi_axes(); }) {
+    return s.semi_axes().minCoeff();
+  } else {
+    return s.bounding_radius();
+  }
+}
+
 template <class A, class B>
 void check_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, double accuracy,
                 const std::vector<Vec3>& probes) {
@@ -158,7 +168,8 @@ void check_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, double a
   // accuracy is promised for sizes and offsets whose squares are normal doubles, 1e+-150;
   // beyond, only finite results (checked above).
   const double frame = reach + pa.position.norm() + pb.position.norm();
-  if (!(frame < 1e150 && reach > 1e-150)) return;
+  const double thinnest = std::min(thinnest_size(a), thinnest_size(b));  // an ellipsoid's axes too
+  if (!(frame < 1e150 && reach > 1e-150 && thinnest > 1e-150)) return;
   const double tol = accuracy * reach + 1e-12 * frame;
 
   if (c.status != ContactStatus::separated) {
