@@ -78,8 +78,14 @@ void check_polyhedron(const ConvexPolyhedron& p, const std::vector<Vec3>& points
   const double a_prime = area / (cube_root * cube_root);
   GRAINPACK_FUZZ_REQUIRE(a_prime >= std::cbrt(36.0 * std::numbers::pi) * (1.0 - tolerance));
 
-  // Faces: unit normals, planar, convex (every vertex behind every face), centroid inside.
-  const double slack = tolerance * radius;
+  // Faces: unit normals, planar, convex (every vertex behind every face), centroid inside; to
+  // the validation tolerance, which adds the rounding of far-off input coordinates (a sliver
+  // face's normal carries it: a 0.26-size body at 2e6 was off by 7e-10).
+  double largest_coordinate = 0.0;
+  for (const Vec3& v : vertices) {
+    largest_coordinate = std::max(largest_coordinate, (v + p.centroid_offset()).cwiseAbs().maxCoeff());
+  }
+  const double slack = tolerance * radius + ConvexPolyhedron::coordinate_slack * largest_coordinate;
   double pyramid_volume = 0.0;  // sum of (1/3) area_f offset_f: apex at the centroid
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const Vec3& normal = p.face_normals()[f];
