@@ -29,10 +29,11 @@ using namespace grainpack;
 using PackingWorld = World<Sphere, ConvexPolyhedron>;
 
 /// The stored hash of state_hash(packed_world(2024)). A change is legitimate only with a change
-/// of the physics or of the random draws (contact law, integrator, insertion, compaction, the
-/// generator's use); a refactoring must keep the bits. To regenerate, run this test
+/// of the physics, its numerics or the random draws (contact law, narrowphase, integrator,
+/// insertion, compaction, the generator's use); a refactoring must keep the bits. Last change:
+/// sphere-polytope nearest points inside a face are projected onto its plane. To regenerate, run this test
 /// (ctest --test-dir build -R Determinism --output-on-failure) and copy the "state hash" it prints.
-constexpr std::uint64_t stored_hash = 0x5800c9109fed85caull;
+constexpr std::uint64_t stored_hash = 0xbd1294f78ce615f6ull;
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo; the IETF draft's offset basis and prime), over raw bytes.
 class Fnv1a64 {

@@ -3,8 +3,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include "contact/contact_shapes.hpp"
 #include "grainpack/contact/narrowphase.hpp"
+#include "grainpack/shapes/convex_polyhedron.hpp"
+#include "grainpack/shapes/ellipsoid.hpp"
 
 using namespace grainpack;
 using namespace grainpack::testing;
@@ -95,6 +99,24 @@ TEST_CASE("ccd: the support budget ends EPA with status failed, never a hang", "
   CHECK(capped.status != ContactStatus::overlap);
   const Contact full = collide(cap, Pose{}, cap, pb, epa);
   CHECK(full.status != ContactStatus::failed);
+}
+
+TEST_CASE("ccd: a needle at a cube's centre overlaps, though GJK's simplex meets the origin", "[contact]") {
+  // With both centres at the origin and aligned axes, libccd's first simplex passes through the
+  // origin and it reports a touching pair (depth 0) for every needle thinner than 1e-10; the
+  // wrapper retries other first directions. The minimum translation frees the needle through
+  // the nearest face pair: between the half-width 0.5 and 0.5 plus the needle's half-length.
+  std::vector<Vec3> corners;
+  for (int i = 0; i < 8; ++i) corners.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const ConvexPolyhedron cube = ConvexPolyhedron::from_points(corners);  // recentred: the unit cube
+  for (const double thinness : {1e-10, 1e-30, 1e-100}) {
+    const Ellipsoid needle(0.25, thinness, thinness);
+    for (const Contact& c : {collide(cube, Pose{}, needle, Pose{}), collide(needle, Pose{}, cube, Pose{})}) {
+      CHECK(c.status == ContactStatus::overlap);
+      CHECK(c.depth >= 0.5 * (1.0 - 1e-9));
+      CHECK(c.depth <= 0.75);
+    }
+  }
 }
 
 TEST_CASE("ccd: sphere centre inside a host shape uses EPA of the point plus the radius", "[contact]") {

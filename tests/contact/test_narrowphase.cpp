@@ -4,9 +4,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "contact/contact_shapes.hpp"
 #include "grainpack/contact/narrowphase.hpp"
+#include "grainpack/shapes/convex_polyhedron.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 
@@ -178,6 +181,46 @@ TEST_CASE("collide: sphere against a box matches the clamped closest point", "[c
     CHECK((flipped.normal + c.normal).norm() < 1e-12);
     CHECK(requery_depth(s, ps, box, pb, c) < 1e-9);
   }
+}
+
+TEST_CASE("collide: sphere against a needle's sliver sides gets the face normal", "[contact]") {
+  // A tetrahedron 1 wide and 1e4 long: its three sides are slivers of aspect 1e4. A sphere
+  // pressed onto a side at a point inside it touches that face only, so the exact normal is the
+  // face normal and the depth the radius minus the centre's height. The normal must be exact to
+  // rounding (1e-12 rad): moving B by the depth along a normal off by t rad leaves t L of
+  // overlap at the needle's far end. Barycentric weights of the sides were off by up to
+  // 5.5e-4 rad and 1e-8 in depth here; projecting onto the face plane, 4e-16 rad and 9e-13.
+  const double length = 1e4;
+  const std::vector<Vec3> points{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.4, 0.9, 0), Vec3(0.5, 0.3, length)};
+  const ConvexPolyhedron needle = ConvexPolyhedron::from_points(points);
+  Rng rng(17);
+  int sides = 0;
+  for (std::size_t f = 0; f < needle.faces().size(); ++f) {
+    const auto& face = needle.faces()[f];
+    const Vec3& n_body = needle.face_normals()[f];
+    if (std::abs(n_body.z()) > 0.5) continue;  // the base
+    ++sides;
+    for (int i = 0; i < 50; ++i) {
+      double w0 = uniform(rng, 0.05, 1.0), w1 = uniform(rng, 0.05, 1.0), w2 = uniform(rng, 0.05, 1.0);
+      const double sum = w0 + w1 + w2;
+      const Vec3 on_face = (w0 * needle.vertices()[static_cast<std::size_t>(face[0])] +
+                            w1 * needle.vertices()[static_cast<std::size_t>(face[1])] +
+                            w2 * needle.vertices()[static_cast<std::size_t>(face[2])]) / sum;
+      const Sphere s(uniform(rng, 0.1, 0.5));
+      const double height = uniform(rng, 0.05, 0.95) * s.radius();
+      Pose pn, ps;
+      pn.orientation = random_orientation(rng);
+      pn.position = random_unit_vector(rng);
+      ps.position = pn.position + pn.orientation * Vec3(on_face + height * n_body);
+      const Contact c = collide(s, ps, needle, pn);
+      REQUIRE(c.status == ContactStatus::overlap);
+      // World coordinates of order L round to 1e-16 L, hence the depth's margin.
+      CHECK(c.depth == Approx(s.radius() - height).margin(1e-15 * length));
+      const Vec3 expected = -(pn.orientation * n_body);  // from the sphere into the needle
+      CHECK(angle_degrees(c.normal, expected) * std::numbers::pi / 180.0 < 1e-12);
+    }
+  }
+  CHECK(sides == 3);
 }
 
 TEST_CASE("collide: sphere against ellipsoid uses the exact pair path", "[contact]") {

@@ -186,7 +186,11 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
       return contact;
     }
     if (result == 0 && depth == 0.0 && !budget.exhausted()) {
-      return Contact{};  // touching (zero witness, whose normalised direction is NaN)
+      // Touching (zero witness, whose normalised direction is NaN), or a simplex that passed
+      // through the origin of a deep pair: a needle ellipsoid at a cube's centre gave this
+      // from the centre line for every thinness below 1e-10. Other first directions tell.
+      if (attempt < 2) continue;
+      return Contact{};
     }
     const double length = n.norm();
     if (result != 0 || !std::isfinite(depth) || !(length > 0.5) || !std::isfinite(length)) {

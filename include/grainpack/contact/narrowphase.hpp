@@ -105,8 +105,26 @@ inline Vec3 gjk_reduce(std::array<Vec3, 4>& w, int& count, bool& contains_origin
       point = b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
       return 6;
     }
-    const double denominator = 1.0 / (va + vb + vc);
-    point = a + ab * (vb * denominator) + ac * (vc * denominator);
+    // Inside the face: the projection onto its plane. The barycentric weights lose about
+    // eps (L / h)^2 on a sliver of length L and height h (a needle polytope's side: 1e-8 rad of
+    // normal at L / h = 7500); a normal from the two shorter edges, each scaled to order 1 so
+    // that nothing overflows, loses about eps.
+    const Vec3 bc = c - b;
+    const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm(), bc2 = bc.squaredNorm();
+    const auto unit_scaled = [](const Vec3& e) { return Vec3(e / e.cwiseAbs().maxCoeff()); };
+    const Vec3 normal = ab2 >= ac2 && ab2 >= bc2 ? unit_scaled(ac).cross(unit_scaled(bc))
+                        : ac2 >= bc2             ? unit_scaled(ab).cross(unit_scaled(bc))
+                                                 : unit_scaled(ab).cross(unit_scaled(ac));
+    const double normal2 = normal.squaredNorm();
+    const Vec3& nearest = a.squaredNorm() <= b.squaredNorm()
+                              ? (a.squaredNorm() <= c.squaredNorm() ? a : c)
+                              : (b.squaredNorm() <= c.squaredNorm() ? b : c);
+    if (normal2 > 0.0 && std::isfinite(normal2)) {
+      point = normal * (normal.dot(nearest) / normal2);
+    } else {  // a triangle flat to rounding: no plane to project on
+      const double denominator = 1.0 / (va + vb + vc);
+      point = a + ab * (vb * denominator) + ac * (vc * denominator);
+    }
     return 7;
   };
   const auto keep_mask = [&](const int* indices, int mask) {
