@@ -106,9 +106,9 @@ inline Vec3 gjk_reduce(std::array<Vec3, 4>& w, int& count, bool& contains_origin
       return 6;
     }
     // Inside the face: the projection onto its plane. The barycentric weights lose about
-    // eps (L / h)^2 on a sliver of length L and height h (a needle polytope's side: 1e-8 rad of
-    // normal at L / h = 7500); a normal from the two shorter edges, each scaled to order 1 so
-    // that nothing overflows, loses about eps.
+    // eps (L / h)^2 on a sliver of length L and height h (the sides of a needle of aspect 1e4:
+    // up to 5.5e-4 rad of normal); a normal from the two shorter edges, each scaled to order 1
+    // so that nothing overflows, loses about eps.
     const Vec3 bc = c - b;
     const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm(), bc2 = bc.squaredNorm();
     const auto unit_scaled = [](const Vec3& e) { return Vec3(e / e.cwiseAbs().maxCoeff()); };
