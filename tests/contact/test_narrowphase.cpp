@@ -201,7 +201,7 @@ TEST_CASE("collide: sphere against a needle's sliver sides gets the face normal"
     if (std::abs(n_body.z()) > 0.5) continue;  // the base
     ++sides;
     for (int i = 0; i < 50; ++i) {
-      const double w0 = uniform(rng, 0.05, 1.0), w1 = uniform(rng, 0.05, 1.0), w2 = uniform(rng, 0.05, 1.0);
+      double w0 = uniform(rng, 0.05, 1.0), w1 = uniform(rng, 0.05, 1.0), w2 = uniform(rng, 0.05, 1.0);
       const double sum = w0 + w1 + w2;
       const Vec3 on_face = (w0 * needle.vertices()[static_cast<std::size_t>(face[0])] +
                             w1 * needle.vertices()[static_cast<std::size_t>(face[1])] +

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <type_traits>
 
@@ -171,8 +170,7 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
 
   // Retry directions: fixed, well spread, none along a coordinate axis.
   static constexpr double retry[2][3] = {{0.5773, -0.3162, 0.7531}, {-0.6402, 0.7071, 0.3015}};
-  constexpr int attempts = 1 + static_cast<int>(std::size(retry));
-  for (int attempt = 0; attempt < attempts; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
     if (attempt > 0) {
       body_a.first_direction = Vec3(retry[attempt - 1][0], retry[attempt - 1][1], retry[attempt - 1][2]);
       budget.calls = 0;
@@ -191,7 +189,7 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
       // Touching (zero witness, whose normalised direction is NaN), or a simplex that passed
       // through the origin of a deep pair: a needle ellipsoid at a cube's centre gave this
       // from the centre line for every thinness below 1e-10. Other first directions tell.
-      if (attempt + 1 < attempts) continue;
+      if (attempt < 2) continue;
       return Contact{};
     }
     const double length = n.norm();

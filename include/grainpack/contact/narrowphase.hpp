@@ -116,8 +116,9 @@ inline Vec3 gjk_reduce(std::array<Vec3, 4>& w, int& count, bool& contains_origin
                         : ac2 >= bc2             ? unit_scaled(ab).cross(unit_scaled(bc))
                                                  : unit_scaled(ab).cross(unit_scaled(ac));
     const double normal2 = normal.squaredNorm();
-    const double a2 = a.squaredNorm(), b2 = b.squaredNorm(), c2 = c.squaredNorm();
-    const Vec3& nearest = a2 <= b2 ? (a2 <= c2 ? a : c) : (b2 <= c2 ? b : c);
+    const Vec3& nearest = a.squaredNorm() <= b.squaredNorm()
+                              ? (a.squaredNorm() <= c.squaredNorm() ? a : c)
+                              : (b.squaredNorm() <= c.squaredNorm() ? b : c);
     if (normal2 > 0.0 && std::isfinite(normal2)) {
       point = normal * (normal.dot(nearest) / normal2);
     } else {  // a triangle flat to rounding: no plane to project on
