@@ -241,7 +241,7 @@ TEST_CASE("Extremes: ellipsoids within 1e-12 of a sphere", "[extremes][shapes][a
   pb.position = Vec3(0.6, 0.8, 0.5).normalized() * 1.3;
   const Contact c = collide(e, Pose{}, Sphere(0.5), pb);
   REQUIRE(c.status == ContactStatus::overlap);
-  CHECK(c.depth == Approx(0.2).margin(3e-12));
+  CHECK(c.depth == Approx(0.2).margin(3e-12).epsilon(0));
   CHECK((c.normal - pb.position / 1.3).norm() < 1e-9);
 }
 
@@ -390,7 +390,7 @@ TEST_CASE("Extremes: touching within 1e-12 on every exact path", "[extremes][con
           CHECK(c.status == ContactStatus::separated);
         } else {
           REQUIRE(c.status == ContactStatus::overlap);
-          CHECK(c.depth == Approx(1e-12).margin(2e-14));
+          CHECK(c.depth == Approx(1e-12).margin(2e-14).epsilon(0));
         }
       };
       expect(collide(ellipsoid, pa, ellipsoid, touching_pose(ellipsoid, pa, ellipsoid, pb, u, gap)));
@@ -417,7 +417,7 @@ TEST_CASE("Extremes: touching within 1e-12 on every exact path", "[extremes][con
   p.position.z() = -lowest - 1e-12;
   const Contact wall = collide_plane(octahedron, p, floor);
   REQUIRE(wall.status == ContactStatus::overlap);
-  CHECK(wall.depth == Approx(1e-12).margin(1e-15));
+  CHECK(wall.depth == Approx(1e-12).margin(1e-15).epsilon(0));
   p.position.z() += 2e-12;
   CHECK(collide_plane(octahedron, p, floor).status == ContactStatus::separated);
 }
@@ -514,7 +514,7 @@ TEST_CASE("Extremes: size ratio 1000:1 on the sphere, ellipsoid and EPA paths",
     const Contact c = collide(large, pl, pebble, pp);
     REQUIRE(finite(c));
     REQUIRE(c.status != ContactStatus::separated);
-    CHECK(c.depth == Approx(0.2).margin(0.05));
+    CHECK(c.depth == Approx(0.2).margin(0.05).epsilon(0));
   }
 }
 

@@ -100,7 +100,7 @@ TEST_CASE("Mixture: volume-deficit selection matches the volume fractions",
   for (const auto& p : particles) total += p.volume;
   REQUIRE(total > 5e5);
   for (std::size_t i = 0; i < mix.size(); ++i) {
-    CHECK(fractions[i] == Approx(box_cases[i].proportion).margin(2.0 * 4000.0 / total));
+    CHECK(fractions[i] == Approx(box_cases[i].proportion).margin(2.0 * 4000.0 / total).epsilon(0));
   }
 }
 
@@ -114,7 +114,7 @@ TEST_CASE("Mixture: random selection matches the volume fractions on average",
   // Each fraction is a ratio of sums of 20000 heavy-tailed (d^3) terms; its standard deviation
   // is below 0.005 here, so 0.02 is four of them.
   for (std::size_t i = 0; i < mix.size(); ++i) {
-    CHECK(fractions[i] == Approx(box_cases[i].proportion).margin(0.02));
+    CHECK(fractions[i] == Approx(box_cases[i].proportion).margin(0.02).epsilon(0));
   }
 }
 

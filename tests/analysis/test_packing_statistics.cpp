@@ -160,7 +160,7 @@ TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and
   for (std::size_t k = 0; k < profile.fraction.size(); ++k) {
     const double z0 = std::min(2.0 * radius, k * thickness), z1 = std::min(2.0 * radius, (k + 1) * thickness);
     const double expected = pi / (4.0 * radius * radius) * (primitive(z1) - primitive(z0)) / thickness;
-    CHECK(profile.fraction[k] == Approx(expected).margin(1e-12));
+    CHECK(profile.fraction[k] == Approx(expected).margin(1e-12).epsilon(0));
   }
   CHECK(profile.fraction.front() < 0.1);
   const auto peak = std::max_element(profile.fraction.begin(), profile.fraction.end()) - profile.fraction.begin();
@@ -168,7 +168,7 @@ TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and
   // The same slabs counted from the upper face of a region ending at z = 2R.
   const grainpack::PackingProfile upper =
       grainpack::packing_profile(layer, Region(Vec3(0, 0, -1), Vec3(12.0, 12.0, 2.0)), 2, grainpack::BoxFace::upper, thickness, 16);
-  for (std::size_t k = 0; k < 16; ++k) CHECK(upper.fraction[k] == Approx(profile.fraction[15 - k]).margin(1e-12));
+  for (std::size_t k = 0; k < 16; ++k) CHECK(upper.fraction[k] == Approx(profile.fraction[15 - k]).margin(1e-12).epsilon(0));
 }
 
 TEST_CASE("Packing profile: a slab's value is the mean of the plane area fractions across it", "[analysis][packing]") {
@@ -199,7 +199,7 @@ TEST_CASE("Packing profile: a slab's value is the mean of the plane area fractio
       sum += weight * grainpack::section_area_fraction(layer, grainpack::SectionPlane{Vec3(0, 0, z), Vec3::UnitZ()}, region).fraction;
     }
     const double simpson_mean = sum / (3.0 * intervals);
-    CHECK(profile.fraction[k] == Approx(simpson_mean).margin(1e-5));
+    CHECK(profile.fraction[k] == Approx(simpson_mean).margin(1e-5).epsilon(0));
   }
 }
 
@@ -316,7 +316,7 @@ TEST_CASE("Coordination: a simple cubic lattice has 6 contacts per particle", "[
   CHECK(grainpack::find_contacts(pair, 1e-9).empty());
   const auto touching = grainpack::find_contacts(pair, 1e-5);
   REQUIRE(touching.size() == 1);
-  CHECK(touching[0].distance == Approx(1e-6).margin(1e-9));
+  CHECK(touching[0].distance == Approx(1e-6).margin(1e-9).epsilon(0));
 }
 
 TEST_CASE("Coordination: from the World's contact list", "[analysis][packing]") {
@@ -343,8 +343,8 @@ TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "
   // Shells of Steinhardt, Nelson & Ronchetti 1983 (Table I); five digits as tabulated by
   // Lechner & Dellago 2008 (J. Chem. Phys. 129:114707).
   std::vector<Vec3> sc{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
-  CHECK(grainpack::bond_order_parameter(sc, 4) == Approx(0.76376).margin(1e-5));
-  CHECK(grainpack::bond_order_parameter(sc, 6) == Approx(0.35355).margin(1e-5));
+  CHECK(grainpack::bond_order_parameter(sc, 4) == Approx(0.76376).margin(1e-5).epsilon(0));
+  CHECK(grainpack::bond_order_parameter(sc, 6) == Approx(0.35355).margin(1e-5).epsilon(0));
   std::vector<Vec3> icosahedron;
   const double phi = std::numbers::phi;
   for (const double s : {-1.0, 1.0})
@@ -353,8 +353,8 @@ TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "
       icosahedron.emplace_back(s, t * phi, 0);
       icosahedron.emplace_back(t * phi, 0, s);
     }
-  CHECK(grainpack::bond_order_parameter(icosahedron, 4) == Approx(0.0).margin(1e-12));
-  CHECK(grainpack::bond_order_parameter(icosahedron, 6) == Approx(0.66332).margin(1e-5));
+  CHECK(grainpack::bond_order_parameter(icosahedron, 4) == Approx(0.0).margin(1e-12).epsilon(0));
+  CHECK(grainpack::bond_order_parameter(icosahedron, 6) == Approx(0.66332).margin(1e-5).epsilon(0));
   std::vector<Vec3> hcp;  // six in the plane, three above and three below, eclipsed
   for (int k = 0; k < 6; ++k) hcp.emplace_back(std::cos(k * pi / 3), std::sin(k * pi / 3), 0.0);
   for (const double z : {-1.0, 1.0})
@@ -362,7 +362,7 @@ TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "
       const double angle = pi / 6 + k * 2 * pi / 3;
       hcp.emplace_back(std::cos(angle) / std::sqrt(3.0), std::sin(angle) / std::sqrt(3.0), z * std::sqrt(2.0 / 3.0));
     }
-  CHECK(grainpack::bond_order_parameter(hcp, 6) == Approx(0.48476).margin(1e-5));
+  CHECK(grainpack::bond_order_parameter(hcp, 6) == Approx(0.48476).margin(1e-5).epsilon(0));
 }
 
 TEST_CASE("Bond order: Q6 of an FCC packing is 0.5745, of random points about N^-1/2", "[analysis][order]") {
@@ -374,8 +374,8 @@ TEST_CASE("Bond order: Q6 of an FCC packing is 0.5745, of random points about N^
       for (int k = 0; k < 3; ++k)
         for (const Vec3& b : basis) fcc.add(Sphere(r), at(Vec3(i, j, k) + b));
   const auto contacts = grainpack::find_contacts(fcc, 1e-9);
-  CHECK(grainpack::bond_order_parameter(fcc, contacts, 6) == Approx(0.57452).margin(1e-5));
-  CHECK(grainpack::bond_order_parameter(fcc, contacts, 4) == Approx(0.19094).margin(1e-5));
+  CHECK(grainpack::bond_order_parameter(fcc, contacts, 6) == Approx(0.57452).margin(1e-5).epsilon(0));
+  CHECK(grainpack::bond_order_parameter(fcc, contacts, 4) == Approx(0.19094).margin(1e-5).epsilon(0));
 
   // Independent isotropic bonds: E[Q_l^2] = 1 / N_bonds; Q6^2 N_b is then about chi^2_13 / 13,
   // which exceeds 3^2 with probability far below 1e-6.
@@ -414,7 +414,7 @@ TEST_CASE("Sizes: S-V fits and grading of the packed particles", "[analysis][pac
   octahedra.volume.assign(all.volume.begin() + 20, all.volume.end());
   octahedra.surface_area.assign(all.surface_area.begin() + 20, all.surface_area.end());
   octahedra.size.assign(all.size.begin() + 20, all.size.end());
-  CHECK(grainpack::surface_volume_statistics(octahedra).a_prime.a_prime == Approx(5.80).margin(0.05));
+  CHECK(grainpack::surface_volume_statistics(octahedra).a_prime.a_prime == Approx(5.80).margin(0.05).epsilon(0));
   // Grading by sieve size: a sphere's sieve size is its diameter.
   const grainpack::ParticleSizes sieved = grainpack::particle_sizes(mixed, grainpack::SizeMeasure::sieve_size);
   for (std::size_t i = 0; i < 20; ++i) CHECK(sieved.size[i] == Approx(2.0 * std::cbrt(3.0 * sieved.volume[i] / (4.0 * pi))).epsilon(1e-6));

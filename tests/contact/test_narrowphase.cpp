@@ -215,7 +215,7 @@ TEST_CASE("collide: sphere against a needle's sliver sides gets the face normal"
       const Contact c = collide(s, ps, needle, pn);
       REQUIRE(c.status == ContactStatus::overlap);
       // World coordinates of order L round to 1e-16 L, hence the depth's margin.
-      CHECK(c.depth == Approx(s.radius() - height).margin(1e-15 * length));
+      CHECK(c.depth == Approx(s.radius() - height).margin(1e-15 * length).epsilon(0));
       const Vec3 expected = -(pn.orientation * n_body);  // from the sphere into the needle
       CHECK(angle_degrees(c.normal, expected) * std::numbers::pi / 180.0 < 1e-12);
     }

@@ -158,7 +158,7 @@ TEST_CASE("Contact laws: the tangential spring follows the rotating contact plan
   const Vec3 history(2e-6, 0.0, 0.0);
   const Vec3 n = Vec3(1.0, 0.0, 1.0).normalized();
   const Vec3 carried = grainpack::detail::rotate_into_tangent_plane(history, n);
-  CHECK(carried.dot(n) == Approx(0.0).margin(1e-20));
+  CHECK(carried.dot(n) == Approx(0.0).margin(1e-20).epsilon(0));
   CHECK(carried.norm() == Approx(history.norm()).epsilon(1e-14));
   CHECK(carried.x() > 0.0);
   CHECK(grainpack::detail::rotate_into_tangent_plane(Vec3(0, 0, 1e-6), Vec3::UnitZ()).norm() == 0.0);

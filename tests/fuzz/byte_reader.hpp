@@ -4,6 +4,15 @@
 
 // Turns fuzzer bytes into numbers, deliberately including the awkward ones (NaN, infinities,
 // signed zeros, huge, tiny, subnormal, repeats), and the contract check shared by the targets.
+//
+// Every read consumes input, so reads must be sequenced: one read per statement (into a named
+// local), never two in one argument list or one operator expression such as
+// Vec3(in.scalar(1), in.scalar(1), in.scalar(1)) or byte() | (byte() << 8). C++ leaves that
+// order unspecified (for arguments clang goes left to right, g++ right to left), so an input
+// would decode to different cases under the two compilers, and the g++ corpus replay would not
+// test what clang's fuzzer saved. Reads are written left to right, clang's order, which the
+// checked-in corpora were made with; read_vec3 below reads x, then y, then z. The same holds
+// for draws from an Rng seeded by the input (random_unit_vector(rng) * uniform(rng, ...)).
 
 #include <bit>
 #include <cmath>
@@ -42,7 +51,11 @@ class ByteReader {
   bool allow_non_finite = true;
 
   std::uint8_t byte() { return position_ < size_ ? data_[position_++] : 0; }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(byte() | (byte() << 8)); }
+  std::uint16_t u16() {
+    const std::uint8_t low = byte();  // first, as clang sequenced byte() | (byte() << 8)
+    const std::uint8_t high = byte();
+    return static_cast<std::uint16_t>(low | (high << 8));
+  }
   std::uint64_t u64() {
     std::uint64_t value = 0;
     for (int i = 0; i < 8; ++i) value |= static_cast<std::uint64_t>(byte()) << (8 * i);
@@ -96,5 +109,14 @@ class ByteReader {
   std::size_t position_ = 0;
   double last_ = 1.0;
 };
+
+/// Three scalar(typical) reads as a vector (Vec3): x, then y, then z, each its own statement.
+template <class Vector>
+Vector read_vec3(ByteReader& in, double typical) {
+  const double x = in.scalar(typical);
+  const double y = in.scalar(typical);
+  const double z = in.scalar(typical);
+  return Vector(x, y, z);
+}
 
 }  // namespace grainpack::fuzz

@@ -169,7 +169,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int k = 0; k < 4 && !in.exhausted(); ++k) {
       const bool saved = in.allow_non_finite;
       in.allow_non_finite = false;  // the support contract covers finite directions of any length
-      const Vec3 d(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+      const Vec3 d = grainpack::fuzz::read_vec3<Vec3>(in, 1.0);
       in.allow_non_finite = saved;
       check_support(e, d);
     }

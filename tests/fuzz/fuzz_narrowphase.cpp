@@ -37,6 +37,7 @@ namespace {
 
 using namespace grainpack;
 using fuzz::ByteReader;
+using fuzz::read_vec3;
 using AnyShape = std::variant<Sphere, Ellipsoid, ConvexPolyhedron>;
 
 /// The largest distance from the centroid to the surface that is certainly inside the shape.
@@ -53,8 +54,10 @@ double inradius(const ConvexPolyhedron& p) {
 ///   a step is below 1e-8 rad, which is exact for smooth support functions; an ellipsoid flat to
 ///   double precision (c/a below 1e-16) has a kink there, and the depth is then off by up to
 ///   about 1e-8 L.
-/// - libccd EPA (an ellipsoid and a polytope; polytopes beyond the separating-axis limits):
-///   approximate on smooth shapes (narrowphase_findings.md: about 1e-4).
+/// - An ellipsoid and a polytope up to the separating-axis limits: exact by enumeration of the
+///   polytope's features (contact/ellipsoid_polytope.hpp).
+/// - libccd EPA (polytopes beyond the separating-axis limits, with an ellipsoid or another
+///   polytope): approximate on smooth shapes (narrowphase_findings.md: about 1e-4).
 double path_tolerance(const AnyShape& a, const AnyShape& b) {
   const auto small_polytope = [](const AnyShape& s) {
     const auto* p = std::get_if<ConvexPolyhedron>(&s);
@@ -65,7 +68,7 @@ double path_tolerance(const AnyShape& a, const AnyShape& b) {
   const bool polytope = std::holds_alternative<ConvexPolyhedron>(a) ||
                         std::holds_alternative<ConvexPolyhedron>(b);
   const bool sphere = std::holds_alternative<Sphere>(a) || std::holds_alternative<Sphere>(b);
-  if (ellipsoid && polytope) return 1e-3;
+  if (ellipsoid && polytope) return small_polytope(a) && small_polytope(b) ? 1e-9 : 1e-3;
   if (ellipsoid) return 1e-7;
   if (sphere) return 1e-9;
   return small_polytope(a) && small_polytope(b) ? 1e-9 : 1e-3;
@@ -77,14 +80,22 @@ std::optional<AnyShape> read_shape(ByteReader& in) {
   try {
     switch (kind) {
       case 0: return Sphere(size);
-      case 1: return Ellipsoid(size, size * in.scalar(1.0), size * in.scalar(1.0));
-      case 2: return octahedron_from_semi_axes(size, size * in.scalar(1.0), size * in.scalar(1.0));
+      case 1: {
+        const double b = size * in.scalar(1.0);
+        const double c = size * in.scalar(1.0);
+        return Ellipsoid(size, b, c);
+      }
+      case 2: {
+        const double b = size * in.scalar(1.0);
+        const double c = size * in.scalar(1.0);
+        return octahedron_from_semi_axes(size, b, c);
+      }
       case 3: return make_polyhedron(all_polyhedron_kinds[in.byte() % 9], size);
       case 4: {
         std::vector<Vec3> points;
         const std::size_t count = 4 + in.byte() % 12;
         for (std::size_t i = 0; i < count; ++i) {
-          points.push_back(size * Vec3(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0)));
+          points.push_back(size * read_vec3<Vec3>(in, 1.0));
         }
         return ConvexPolyhedron::from_points(points);
       }
@@ -104,7 +115,11 @@ std::optional<AnyShape> read_shape(ByteReader& in) {
 Eigen::Quaterniond read_orientation(ByteReader& in) {
   const bool saved = in.allow_non_finite;
   in.allow_non_finite = false;
-  Eigen::Quaterniond q(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+  const double w = in.scalar(1.0);
+  const double x = in.scalar(1.0);
+  const double y = in.scalar(1.0);
+  const double z = in.scalar(1.0);
+  Eigen::Quaterniond q(w, x, y, z);
   in.allow_non_finite = saved;
   // Orientations are unit quaternions by contract; turn the input into one.
   const double scale = q.coeffs().cwiseAbs().maxCoeff();
@@ -252,17 +267,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                        std::visit([](const auto& s) { return s.bounding_radius(); }, *shape_b);
 
   Pose pa, pb;
-  pa.position = Vec3(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+  pa.position = read_vec3<Vec3>(in, 1.0);
   pa.orientation = read_orientation(in);
   pb.orientation = read_orientation(in);
   if (placement == 0) {  // anywhere
-    pb.position = Vec3(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+    pb.position = read_vec3<Vec3>(in, 1.0);
   } else if (placement == 1) {  // within the pair's reach: deep, shallow and separated
-    pb.position = pa.position + reach * Vec3(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+    pb.position = pa.position + reach * read_vec3<Vec3>(in, 1.0);
   } else {  // touching with common normal u, with a gap (or overlap) of order 1e-12 reach
     const bool saved = in.allow_non_finite;
     in.allow_non_finite = false;
-    Vec3 u(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+    Vec3 u = read_vec3<Vec3>(in, 1.0);
     const double gap = in.scalar(1e-12) * reach;
     in.allow_non_finite = saved;
     const double scale = u.cwiseAbs().maxCoeff();
@@ -279,7 +294,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::vector<Vec3> probes;
   for (int k = 0; k < 2; ++k) {
-    const Vec3 p(in.unit() - 0.5, in.unit() - 0.5, in.unit() - 0.5);
+    const double x = in.unit() - 0.5;
+    const double y = in.unit() - 0.5;
+    const double z = in.unit() - 0.5;
+    const Vec3 p(x, y, z);
     if (p.norm() > 1e-3) probes.push_back(p.normalized());
   }
 
@@ -288,8 +306,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
              *shape_a, *shape_b);
 
   // A wall: any point and normal, rejected or exact.
-  const Vec3 point(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
-  const Vec3 normal(in.scalar(1.0), in.scalar(1.0), in.scalar(1.0));
+  const Vec3 point = read_vec3<Vec3>(in, 1.0);
+  const Vec3 normal = read_vec3<Vec3>(in, 1.0);
   try {
     const Plane plane = Plane::through(pa.position + point, normal);
     GRAINPACK_FUZZ_REQUIRE(plane.normal.allFinite() && std::isfinite(plane.offset));

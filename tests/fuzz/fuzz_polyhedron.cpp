@@ -34,6 +34,7 @@ using grainpack::ConvexPolyhedron;
 using grainpack::Mat3;
 using grainpack::Vec3;
 using grainpack::fuzz::ByteReader;
+using grainpack::fuzz::read_vec3;
 
 /// Relative tolerance of the checks: ConvexPolyhedron validates to 1e-9 of its size.
 constexpr double tolerance = 1e-9;
@@ -130,7 +131,7 @@ void check_polyhedron(const ConvexPolyhedron& p, const std::vector<Vec3>& points
   {
     const bool saved = in.allow_non_finite;
     in.allow_non_finite = false;
-    for (int k = 0; k < 2; ++k) directions.emplace_back(in.scalar(1), in.scalar(1), in.scalar(1));
+    for (int k = 0; k < 2; ++k) directions.push_back(read_vec3<Vec3>(in, 1));
     in.allow_non_finite = saved;
   }
   for (const Vec3& d : directions) {
@@ -199,19 +200,24 @@ std::vector<Vec3> read_points(ByteReader& in, int mode) {
     const double jitter = in.scalar(1e-9);
     const double scale = in.scalar(1.0);
     for (std::size_t i = 0; i < count; ++i) {
-      points.push_back(scale * (grainpack::random_unit_vector(rng) *
-                                (1.0 + jitter * grainpack::uniform(rng, -1.0, 1.0))));
+      // Two draws from rng: sequenced like input reads (byte_reader.hpp), direction first.
+      const Vec3 direction = grainpack::random_unit_vector(rng);
+      const double radius = 1.0 + jitter * grainpack::uniform(rng, -1.0, 1.0);
+      points.push_back(scale * (direction * radius));
     }
     return points;
   }
   const std::size_t count = in.byte() % 64;
   if (mode == 0) {  // raw coordinates
-    for (std::size_t i = 0; i < count; ++i) points.emplace_back(in.scalar(1), in.scalar(1), in.scalar(1));
+    for (std::size_t i = 0; i < count; ++i) points.push_back(read_vec3<Vec3>(in, 1));
   } else if (mode == 1) {  // an ordinary cloud moved and scaled to awkward places
-    const Vec3 centre(in.scalar(1), in.scalar(1), in.scalar(1));
+    const Vec3 centre = read_vec3<Vec3>(in, 1);
     const double scale = in.scalar(1);
     for (std::size_t i = 0; i < count; ++i) {
-      const Vec3 q(in.unit() - 0.5, in.unit() - 0.5, in.unit() - 0.5);
+      const double x = in.unit() - 0.5;
+      const double y = in.unit() - 0.5;
+      const double z = in.unit() - 0.5;
+      const Vec3 q(x, y, z);
       points.push_back(centre + scale * q);
     }
   } else {  // a coarse lattice nudged off its planes: coplanar, collinear and repeated points
@@ -237,15 +243,22 @@ void damage(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces, d
     case 0: break;
     case 1: {  // move a vertex
       const std::size_t v = in.byte() % vertices.size();
-      vertices[v] += size * Vec3(in.scalar(1e-9), in.scalar(1e-9), in.scalar(1e-9));
+      vertices[v] += size * read_vec3<Vec3>(in, 1e-9);
       break;
     }
     case 2: std::reverse(face.begin(), face.end()); break;
     case 3: std::swap(face[0], face[1 + in.byte() % (face.size() - 1)]); break;
     case 4: faces.erase(faces.begin() + static_cast<std::ptrdiff_t>(f)); break;
-    case 5: face[in.byte() % face.size()] = static_cast<int>(in.u16()) - 32768 + static_cast<int>(vertices.size()); break;
+    case 5: {
+      // The value before the slot: C++17 sequences an assignment's right operand first, and the
+      // corpus was made with face[in.byte() % n] = in.u16() ... in one statement.
+      const int index = static_cast<int>(in.u16()) - 32768 + static_cast<int>(vertices.size());
+      const std::size_t slot = in.byte() % face.size();
+      face[slot] = index;
+      break;
+    }
     case 6: faces.push_back(face); break;
-    default: vertices.push_back(size * Vec3(in.scalar(1), in.scalar(1), in.scalar(1))); break;
+    default: vertices.push_back(size * read_vec3<Vec3>(in, 1)); break;
   }
 }
 

@@ -87,15 +87,15 @@ TEST_CASE("Grading: cumulative volume fraction follows each curve's closed form"
   for (const double d : {0.1, 0.2, 0.5, 1.0, 3.0, 7.0, 12.0, 16.0}) {
     // Modified Fuller (Funk and Dinger): (d^q - d_min^q) / (d_max^q - d_min^q).
     const double expected = (std::sqrt(d) - std::sqrt(0.1)) / (4.0 - std::sqrt(0.1));
-    CHECK(fuller.cumulative_volume_fraction(d) == Approx(expected).margin(1e-14));
+    CHECK(fuller.cumulative_volume_fraction(d) == Approx(expected).margin(1e-14).epsilon(0));
   }
   for (const double d : {1.0, 2.0, 5.0, 15.0, 30.0, 70.0, 100.0}) {
     const auto f = [](double x) { return 1.0 - std::exp(-std::pow(x / 15.0, 1.1)); };
     const double expected = (f(d) - f(1.0)) / (f(100.0) - f(1.0));
-    CHECK(rr.cumulative_volume_fraction(d) == Approx(expected).margin(1e-13));
+    CHECK(rr.cumulative_volume_fraction(d) == Approx(expected).margin(1e-13).epsilon(0));
   }
   for (const double d : {2.0, 2.5, 4.0, 6.0}) {
-    CHECK(uniform.cumulative_volume_fraction(d) == Approx((d - 2.0) / 4.0).margin(1e-15));
+    CHECK(uniform.cumulative_volume_fraction(d) == Approx((d - 2.0) / 4.0).margin(1e-15).epsilon(0));
   }
   CHECK(fuller.cumulative_volume_fraction(0.05) == 0.0);
   CHECK(fuller.cumulative_volume_fraction(20.0) == 1.0);
@@ -122,17 +122,17 @@ TEST_CASE("Grading: sieve tables pass through the table and interpolate as chose
   for (std::size_t i = 0; i < en933_sizes.size(); ++i) {
     // The 1% below 0.063 mm is left out and the rest renormalised.
     const double expected = (en933_passing[i] - 1.0) / 99.0;
-    CHECK(log_linear.cumulative_volume_fraction(en933_sizes[i]) == Approx(expected).margin(1e-14));
-    CHECK(linear.cumulative_volume_fraction(en933_sizes[i]) == Approx(expected).margin(1e-14));
+    CHECK(log_linear.cumulative_volume_fraction(en933_sizes[i]) == Approx(expected).margin(1e-14).epsilon(0));
+    CHECK(linear.cumulative_volume_fraction(en933_sizes[i]) == Approx(expected).margin(1e-14).epsilon(0));
   }
   for (std::size_t i = 0; i + 1 < en933_sizes.size(); ++i) {
     const double mean = (en933_passing[i] + en933_passing[i + 1]) / 2.0;
     const double geometric = std::sqrt(en933_sizes[i] * en933_sizes[i + 1]);
     const double arithmetic = (en933_sizes[i] + en933_sizes[i + 1]) / 2.0;
     CHECK(log_linear.cumulative_volume_fraction(geometric) ==
-          Approx((mean - 1.0) / 99.0).margin(1e-14));
+          Approx((mean - 1.0) / 99.0).margin(1e-14).epsilon(0));
     CHECK(linear.cumulative_volume_fraction(arithmetic) ==
-          Approx((mean - 1.0) / 99.0).margin(1e-14));
+          Approx((mean - 1.0) / 99.0).margin(1e-14).epsilon(0));
   }
   // Sieves with nothing between them are trimmed from the ends: the support is [0.5, 4].
   const std::array<double, 6> sizes{0.125, 0.25, 0.5, 1.0, 4.0, 8.0};
@@ -172,7 +172,7 @@ TEST_CASE("Grading: number and volume distributions agree (f_N proportional to f
     for (int k = 0; k <= cells; k += 1000) {
       const double d = grading.d_min() * std::exp(k * log_step);
       CHECK(volume[k] / volume[cells] ==
-            Approx(grading.cumulative_volume_fraction(d)).margin(1e-6));
+            Approx(grading.cumulative_volume_fraction(d)).margin(1e-6).epsilon(0));
     }
   }
 }
@@ -201,7 +201,7 @@ TEST_CASE("Grading: number_quantile inverts cumulative_number_fraction exactly",
     CHECK(grading.number_quantile(1.0) == Approx(grading.d_max()).epsilon(1e-14));
     for (const double u : {1e-9, 1e-4, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 0.999, 1.0 - 1e-6}) {
       CHECK(grading.cumulative_number_fraction(grading.number_quantile(u)) ==
-            Approx(u).margin(1e-13));
+            Approx(u).margin(1e-13).epsilon(0));
     }
     // Sizes back from their fractions, as far into the coarse tail as doubles resolve (the
     // quantile is ill-conditioned where 1 - F is tiny).

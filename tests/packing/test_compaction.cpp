@@ -110,7 +110,7 @@ TEST_CASE("Compaction: spheres in a walled box jam, the walls move in", "[packin
   // and far above random sequential addition.
   CHECK(r.packing_fraction > 0.5);
   CHECK(r.packing_fraction < 0.65);
-  CHECK(world.walls()[0].plane.offset == Approx(r.container.lower.x()).margin(1e-15));
+  CHECK(world.walls()[0].plane.offset == Approx(r.container.lower.x()).margin(1e-15).epsilon(0));
   CHECK(r.container.extent().x() < 7e-3 * 0.85);
 
   // The wall effect of the compacted packing (Desmond & Weeks 2009): zero at the wall, the

@@ -306,7 +306,7 @@ TEST_CASE("Ellipsoid: Thomsen's approximation is within 1.2% of the exact area",
   const double needle_limit = 1.0 - 4.0 * std::pow(2.0 / 3.0, 1.0 / 1.6075) / std::numbers::pi;
   CHECK(worst < 0.012);
   CHECK(worst <= needle_limit);
-  CHECK(worst == Approx(0.01061).margin(0.00002));  // the literature's figure is attained
+  CHECK(worst == Approx(0.01061).margin(0.00002).epsilon(0));  // the literature's figure is attained
 }
 
 TEST_CASE("Ellipsoid: support is the farthest sampled surface point", "[shapes]") {

@@ -47,8 +47,8 @@ TEST_CASE("Polyhedra: a' and sphericity reproduce Table 2 at the printed 2 decim
                 std::string(grainpack::name(row.kind)).c_str(), row.facets, a_prime, row.a_prime,
                 sphericity, row.sphericity);
     INFO(grainpack::name(row.kind) << ": a' = " << a_prime << ", sphericity = " << sphericity);
-    CHECK(round2(a_prime) == Approx(row.a_prime).margin(1e-9));
-    CHECK(round2(sphericity) == Approx(row.sphericity).margin(1e-9));
+    CHECK(round2(a_prime) == Approx(row.a_prime).margin(1e-9).epsilon(0));
+    CHECK(round2(sphericity) == Approx(row.sphericity).margin(1e-9).epsilon(0));
     CHECK(sphericity < 1.0);
   }
   // Octahedron II sits on a rounding edge: C / 6.24 = 0.774997 rounds to 0.77, so the printed
@@ -108,8 +108,8 @@ TEST_CASE("Polyhedra: every column of proportions sums to 1", "[shapes][polyhedr
     CHECK(row.guo_proportion > 0.0);
     CHECK(row.revised_proportion > 0.0);
   }
-  CHECK(guo == Approx(1.0).margin(1e-12));
-  CHECK(revised == Approx(1.0).margin(1e-12));
+  CHECK(guo == Approx(1.0).margin(1e-12).epsilon(0));
+  CHECK(revised == Approx(1.0).margin(1e-12).epsilon(0));
 }
 
 TEST_CASE("Polyhedra: the constant-expression square root is correctly rounded",

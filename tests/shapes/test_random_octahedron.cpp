@@ -69,7 +69,7 @@ TEST_CASE("Random octahedron: 1000 grains of 10-50 um match the reference cement
   std::printf("1000 random octahedra: mean a' = %.4f, sd %.4f, CV = %.2f%%, longest axis %.2f-%.2f um\n",
               mean, sd, 100.0 * sd / mean, shortest_long_axis / micrometre,
               longest_long_axis / micrometre);
-  CHECK(mean == Approx(5.8).margin(0.02));
+  CHECK(mean == Approx(5.8).margin(0.02).epsilon(0));
   CHECK(sd / mean < 0.05);
   CHECK(shortest_long_axis >= 10 * micrometre * (1 - 1e-15));
   CHECK(longest_long_axis <= 50 * micrometre * (1 + 1e-15));

@@ -211,8 +211,14 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
     // shapes the converged mismatch stays below 1e-4 of the depth (median 1e-6). A larger one
     // means EPA stopped early: seen for an ellipsoid and a polytope with near-coincident
     // centres, 15-30% mismatch and 2-7% too shallow (robustness fuzzing); a retry fixes it.
+    // EPA's polytope lies inside D, so its depth is a lower bound of the true one and h_D(n)
+    // an upper bound: when they agree the answer holds to that gap, even if EPA ran out of
+    // support calls first (it does on smooth shapes), so it is not failed.
     const double upper = n.dot(deepest_a - deepest_b);
-    if (upper - contact.depth <= 1e-3 * contact.depth + 1e-6 * scale) return contact;
+    if (upper - contact.depth <= 1e-3 * contact.depth + 1e-6 * scale) {
+      contact.status = ContactStatus::overlap;
+      return contact;
+    }
     if (budget.exhausted()) return contact;  // failed already; a retry would cost as much again
     contact.status = ContactStatus::failed;
     contact.depth = std::max(0.0, upper);

@@ -423,7 +423,8 @@ class World {
 
   /// Number of touching pairs and particle-wall contacts at the last force evaluation.
   std::size_t contact_count() const { return contact_count_; }
-  /// Narrowphase queries that did not converge (their best estimate was used), since creation.
+  /// Narrowphase queries that did not converge, since creation. None is applied: each was
+  /// answered by the other argument order, or the step stopped with an error.
   std::size_t narrowphase_failures() const { return narrowphase_failures_; }
   /// Number of candidate-pair rebuilds since creation.
   std::size_t neighbor_rebuilds() const { return neighbor_rebuilds_; }
@@ -1067,6 +1068,15 @@ class World {
                              " of the smaller equivalent radius (limit " +
                              detail::to_text(def_.max_overlap) + ")");
   }
+  [[noreturn, gnu::noinline, gnu::cold]] void unresolved_contact(std::size_t this_step, std::size_t id_a,
+                                                                 std::size_t id_b) const {
+    throw std::runtime_error(
+        "World::step: the contact of particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
+        " at step " + std::to_string(this_step) +
+        " could not be resolved in either argument order (the general GJK/EPA path did not converge); "
+        "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls or a "
+        "smaller time step");
+  }
   [[noreturn, gnu::noinline, gnu::cold]] void wall_overlap_blow_up(std::size_t this_step, std::size_t id,
                                                                    std::size_t wall, double relative) const {
     throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
@@ -1149,9 +1159,16 @@ class World {
         e.separate();
         continue;
       }
-      const Contact c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j],
-                                Pose{xb, b.orientation[j]}, def_.narrowphase, &e.hint);
-      if (c.status == ContactStatus::failed) ++narrowphase_failures_;
+      Contact c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j],
+                          Pose{xb, b.orientation[j]}, def_.narrowphase, &e.hint);
+      if (c.status == ContactStatus::failed) {
+        // A failed answer's depth is only an estimate (libccd's bound can be a whole grain):
+        // never applied. The other argument order walks a different simplex.
+        ++narrowphase_failures_;
+        c = detail::swapped(collide(b.shape[j], Pose{xb, b.orientation[j]}, a.shape[i],
+                                    Pose{xa, a.orientation[i]}, def_.narrowphase));
+        if (c.status == ContactStatus::failed) unresolved_contact(this_step, a.id[i], b.id[j]);
+      }
       if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
         e.separate();
         continue;
