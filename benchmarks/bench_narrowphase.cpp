@@ -13,6 +13,9 @@
 // Ground truth: closed form for spheres, separating axes for polytopes and Newton for
 // ellipsoids (both checked against independent references in tests/contact), GJK distance for
 // gaps.
+// Mixed pairs (ellipsoid against a polyhedron): the exact enumeration against libccd EPA at
+// 1e-12 L^2; their truth is the exact path, checked against a long-double reference in
+// tests/contact/test_ellipsoid_polytope.cpp.
 // Counters: err_max / err_med = relative depth error, ang_max = normal error (degrees),
 // wrong = fraction with wrong status (overlap vs not) or failed.
 
@@ -109,6 +112,31 @@ void register_shape(const std::string& name, const S& shape) {
   }
 }
 
+/// A pair of two shape types: the exact path against libccd EPA at 1e-12 L^2 (through the
+/// wrapper), e.g. gravel (an ellipsoid) among crushed rock (a polyhedron).
+template <Shape A, Shape B>
+void register_pair(const std::string& name, const A& a, const B& b) {
+  for (int state = 0; state < state_count; ++state) {
+    auto pairs = std::make_shared<std::vector<PosedPair>>(make_pairs(a, b, state));
+    for (const Variant v : {Variant::exact, Variant::epa_1e12}) {
+      const std::string label = name + "/" + state_name[state] + "/" + variant_name[static_cast<int>(v)];
+      benchmark::RegisterBenchmark(label.c_str(), [a, b, pairs, v](benchmark::State& st) {
+        NarrowphaseSettings settings;
+        if (v == Variant::epa_1e12) settings.method = NarrowphaseMethod::gjk_epa;
+        Accuracy accuracy;
+        for (const PosedPair& p : *pairs) accuracy.add(collide(a, p.a, b, p.b, settings), p);
+        std::size_t i = 0;
+        for (auto _ : st) {
+          const PosedPair& p = (*pairs)[i];
+          benchmark::DoNotOptimize(collide(a, p.a, b, p.b, settings));
+          i = (i + 1) % pairs->size();
+        }
+        accuracy.set_counters(st);
+      })->Unit(benchmark::kNanosecond)->MinTime(0.05);
+    }
+  }
+}
+
 const int registered = [] {
   register_shape("sphere", Sphere(0.5));
   register_shape("tetrahedron", equivalent(make_polyhedron(PolyhedronKind::tetrahedron)));
@@ -125,6 +153,12 @@ const int registered = [] {
   }
   register_shape("random_octahedron", equivalent(ConvexPolyhedron::from_points(points)));
   register_shape("ellipsoid", equivalent_ellipsoid(0.75, 0.5));
+  const Ellipsoid gravel = equivalent_ellipsoid(0.75, 0.5);
+  register_pair("ellipsoid_octahedron", gravel, equivalent(make_polyhedron(PolyhedronKind::octahedron_1)));
+  register_pair("ellipsoid_cube", gravel, equivalent(make_polyhedron(PolyhedronKind::hexahedron_1)));
+  register_pair("ellipsoid_heptahedron_2", gravel, equivalent(make_polyhedron(PolyhedronKind::heptahedron_2)));
+  register_pair("needle_cube", equivalent_ellipsoid(1e-3, 1e-3), equivalent(make_polyhedron(PolyhedronKind::hexahedron_1)));
+  register_pair("disc_tetrahedron", equivalent_ellipsoid(0.9, 1e-4), equivalent(make_polyhedron(PolyhedronKind::tetrahedron)));
   return 0;
 }();
 

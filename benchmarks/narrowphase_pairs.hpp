@@ -47,22 +47,22 @@ inline Eigen::Quaterniond random_orientation(grainpack::Rng& rng) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
-template <grainpack::Shape S>
-double true_gap(const S& s, const grainpack::Pose& pa, const grainpack::Pose& pb) {
+template <grainpack::Shape A, grainpack::Shape B>
+double true_gap(const A& a, const grainpack::Pose& pa, const B& b, const grainpack::Pose& pb) {
   using grainpack::Vec3;
   const grainpack::Mat3 ra = pa.orientation.toRotationMatrix(), rb = pb.orientation.toRotationMatrix();
   const auto support = [&](const Vec3& d) {
-    return Vec3(grainpack::detail::world_support(s, ra, pa.position, d) -
-                grainpack::detail::world_support(s, rb, pb.position, Vec3(-d)));
+    return Vec3(grainpack::detail::world_support(a, ra, pa.position, d) -
+                grainpack::detail::world_support(b, rb, pb.position, Vec3(-d)));
   };
   return grainpack::detail::gjk_origin_distance(support, Vec3(pa.position - pb.position), 1e-14, 1e-15, 1e300, 1000)
       .distance;
 }
 
-/// pair_count pairs of `s` in the given state: 0 separated (gap 0.1), 1 touch (depth 0.01),
-/// 2 overlap (depth 0.1); seeded by the state alone, so every program gets the same pairs.
-template <grainpack::Shape S>
-std::vector<PosedPair> make_pairs(const S& s, int state) {
+/// pair_count pairs of `a` and `b` in the given state: 0 separated (gap 0.1), 1 touch (depth
+/// 0.01), 2 overlap (depth 0.1); seeded by the state alone, so every program gets the same pairs.
+template <grainpack::Shape A, grainpack::Shape B>
+std::vector<PosedPair> make_pairs(const A& a, const B& b_shape, int state) {
   using grainpack::Contact;
   using grainpack::ContactStatus;
   using grainpack::Pose;
@@ -77,10 +77,10 @@ std::vector<PosedPair> make_pairs(const S& s, int state) {
     const auto depth_at = [&](double t) {
       Pose b = p.b;
       b.position = t * u;
-      const Contact c = grainpack::collide(s, p.a, s, b);  // exact path
+      const Contact c = grainpack::collide(a, p.a, b_shape, b);  // exact path
       return c.status == ContactStatus::overlap ? c.depth : 0.0;
     };
-    double lo = 0.0, hi = 2.0 * s.bounding_radius();
+    double lo = 0.0, hi = a.bounding_radius() + b_shape.bounding_radius();
     for (int i = 0; i < 100; ++i) {  // touching distance along u
       const double mid = 0.5 * (lo + hi);
       (depth_at(mid) > 0.0 ? lo : hi) = mid;
@@ -93,7 +93,7 @@ std::vector<PosedPair> make_pairs(const S& s, int state) {
         const double mid = 0.5 * (l + h);
         Pose b = p.b;
         b.position = mid * u;
-        (true_gap(s, p.a, b) < 0.1 ? l : h) = mid;
+        (true_gap(a, p.a, b_shape, b) < 0.1 ? l : h) = mid;
       }
       target_t = 0.5 * (l + h);
     } else {
@@ -107,13 +107,19 @@ std::vector<PosedPair> make_pairs(const S& s, int state) {
       target_t = 0.5 * (l + h);
     }
     p.b.position = target_t * u;
-    const Contact truth = grainpack::collide(s, p.a, s, p.b);
+    const Contact truth = grainpack::collide(a, p.a, b_shape, p.b);
     p.overlap = truth.status == ContactStatus::overlap;
     p.depth = truth.depth;
     p.normal = truth.normal;
     pairs.push_back(p);
   }
   return pairs;
+}
+
+/// Pairs of two copies of `s`.
+template <grainpack::Shape S>
+std::vector<PosedPair> make_pairs(const S& s, int state) {
+  return make_pairs(s, s, state);
 }
 
 /// `p` scaled to volume-equivalent diameter 1.

@@ -212,14 +212,26 @@ Contact ccd_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, cons
     // means EPA stopped early: seen for an ellipsoid and a polytope with near-coincident
     // centres, 15-30% mismatch and 2-7% too shallow (robustness fuzzing); a retry fixes it.
     // EPA's polytope lies inside D, so its depth is a lower bound of the true one and h_D(n)
-    // an upper bound: when they agree the answer holds to that gap, even if EPA ran out of
-    // support calls first (it does on smooth shapes), so it is not failed.
+    // an upper bound: the true depth lies between them, whether or not EPA converged.
     const double upper = n.dot(deepest_a - deepest_b);
-    if (upper - contact.depth <= 1e-3 * contact.depth + 1e-6 * scale) {
+    const double bracket = upper - contact.depth;
+    if (bracket <= 1e-3 * contact.depth + 1e-5 * scale) {
       contact.status = ContactStatus::overlap;
       return contact;
     }
-    if (budget.exhausted()) return contact;  // failed already; a retry would cost as much again
+    // Out of retries or support calls: a bracket within 2% of the depth is still an answer, the
+    // accuracy libccd reaches on curved host shapes within its budget (capsules end on: 1.4% at
+    // a depth of 2e-3 L). A wider one is failed, whatever its depth (seen: an ellipsoid and an
+    // octahedron 43 nm apart came back with a bound of 11.7 mm on grains of 8 mm).
+    if (budget.exhausted() || attempt == 2) {
+      if (bracket <= 2e-2 * contact.depth + 1e-5 * scale) {
+        contact.status = ContactStatus::overlap;
+        return contact;
+      }
+      contact.status = ContactStatus::failed;
+      contact.depth = std::max(0.0, upper);
+      return contact;
+    }
     contact.status = ContactStatus::failed;
     contact.depth = std::max(0.0, upper);
   }

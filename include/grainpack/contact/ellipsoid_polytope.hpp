@@ -163,33 +163,39 @@ int point_ellipsoid_normals(const Eigen::Matrix<double, N, 1>& alpha,
 
   // Between the two smallest poles, delta in (-gap_mid, 0): 0 or 2 roots of a convex residual,
   // only for a point inside the evolute, (A^(2/3) + B^(2/3))^(3/2) < gap_mid with A, B its two
-  // shortest-axis terms (the other terms only add).
+  // shortest-axis terms (the other terms only add; A + B >= gap_mid rules it out cheaply).
   const double gap_mid = gap[N - 2];
   const double term_a = std::abs(a[N - 1] * q[N - 1]), term_b = std::abs(a[N - 2] * q[N - 2]);
-  if (gap_mid > 0.0 && term_a > 0.0 && term_b > 0.0 && term_a + term_b < gap_mid &&
-      std::pow(std::cbrt(term_a * term_a) + std::cbrt(term_b * term_b), 1.5) < gap_mid) {
-    // Minimum of the residual: where its increasing derivative crosses zero (bisection).
-    double left = -gap_mid, right = 0.0;
-    for (int iteration = 0; iteration < 200; ++iteration) {
-      const double middle = 0.5 * (left + right);
-      if (!(middle > left && middle < right)) break;
-      double slope = 0.0;
-      residual(middle, &slope);
-      if (slope < 0.0) left = middle; else right = middle;
+  if (!(gap_mid > 0.0 && term_a > 0.0 && term_b > 0.0 && term_a + term_b < gap_mid)) return count;
+  const double share_a = std::cbrt(term_a * term_a), share_b = std::cbrt(term_b * term_b);
+  if (!(std::pow(share_a + share_b, 1.5) < gap_mid)) return count;
+  // Minimum of the residual: Newton on its increasing derivative, from the minimiser of the two
+  // pole terms alone, kept inside the bracket.
+  double left = -gap_mid, right = 0.0;
+  double x = -gap_mid * share_a / (share_a + share_b);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    double slope = 0.0, curvature = 0.0;
+    for (int k = 0; k < N; ++k) {
+      if (q[k] == 0.0) continue;
+      const double denominator = gap[k] + x;
+      const double ratio = a[k] * q[k] / denominator;
+      slope -= 2.0 * ratio * ratio / denominator;
+      curvature += 6.0 * ratio * ratio / (denominator * denominator);
     }
-    const double bottom = 0.5 * (left + right);
-    if (residual(bottom, nullptr) < 0.0) {
-      // Each side: residual > 0 near its pole, < 0 at the bottom.
-      double near_left = -gap_mid, near_right = 0.0;
-      for (int halving = 0; halving < 1100 && !(residual(near_left, nullptr) > 0.0); ++halving) {
-        near_left = 0.5 * (near_left + bottom);
-      }
-      for (int halving = 0; halving < 1100 && !(residual(near_right, nullptr) > 0.0); ++halving) {
-        near_right = 0.5 * (near_right + bottom);
-      }
-      if (residual(near_left, nullptr) > 0.0) emit_delta(bracketed_root(near_left, bottom, true));
-      if (residual(near_right, nullptr) > 0.0) emit_delta(bracketed_root(bottom, near_right, false));
-    }
+    if (slope < 0.0) left = x; else right = x;
+    double next = curvature > 0.0 ? x - slope / curvature : 0.5 * (left + right);
+    if (!(next > left && next < right)) next = 0.5 * (left + right);
+    if (next == x || !(right - left > 1e-16 * gap_mid)) break;
+    x = next;
+  }
+  const double bottom = x;
+  if (residual(bottom, nullptr) < 0.0) {
+    // Each side: the pole term alone reaches 1 at -gap_mid + B (left) and -A (right), so the
+    // residual is >= 0 there; the pole itself when that point is past the bottom.
+    const double near_left = -gap_mid + term_b < bottom ? -gap_mid + term_b : -gap_mid;
+    const double near_right = -term_a > bottom ? -term_a : 0.0;
+    emit_delta(bracketed_root(near_left, bottom, true));
+    emit_delta(bracketed_root(bottom, near_right, false));
   }
   return count;
 }
@@ -281,15 +287,40 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
   // q outside E the nearest normal is negative (it would separate), so only the far-side
   // minima, between the two smallest poles, remain (they exist for flat E: its evolute reaches
   // far outside). The same holds in 2D for an edge whose line misses E.
-  const bool overlapping = trusted && (gjk.inside || gjk.distance < 1.0 - margin);
-
+  // P's faces in E's frame: unit normal m and offset, m . x <= offset inside.
   const auto& normals = p.face_normals();
-  for (std::size_t f = 0; f < p.faces().size(); ++f) {
-    if (consider(Vec3(-(relative * Vec3(normals[f]))))) return contact;
+  const std::size_t face_count = p.faces().size();
+  std::array<Vec3, sat_max_faces> face_normal;
+  std::array<double, sat_max_faces> face_offset;
+  for (std::size_t f = 0; f < face_count; ++f) {
+    face_normal[f] = relative * Vec3(normals[f]);
+    face_offset[f] = sat_face_offset(p, f) * inv_scale + face_normal[f].dot(offset);
   }
+  // The overlap verdict is trusted only with a common point in hand: GJK's nearest point of P
+  // in the unit frame (E's centre when it lies inside P), mapped back, must pass P's planes.
+  const auto inside_p = [&](const Vec3& x) {
+    for (std::size_t f = 0; f < face_count; ++f) {
+      if (face_normal[f].dot(x) > face_offset[f] + 1e-12) return false;
+    }
+    return true;
+  };
+  const bool overlapping = trusted && (gjk.inside ? inside_p(Vec3::Zero())
+                                                  : gjk.distance < 1.0 - margin && inside_p(s.cwiseProduct(gjk.closest)));
+
+  for (std::size_t f = 0; f < face_count; ++f) {
+    if (consider(Vec3(-face_normal[f]))) return contact;
+  }
+  // A far-side minimum from a point outside E lies beyond E: its value is at least the point's
+  // distance to E, which is at least (rho - 1) a_min for a point on the scaled surface rho E.
+  const double shortest = s.minCoeff();
+  const auto beyond_best = [&](double rho2) {
+    return rho2 > 1.0 && (std::sqrt(rho2) - 1.0) * shortest >= best.value;
+  };
   std::array<Vec3, point_normal_capacity> normals3;
   for (std::size_t k = 0; k < vertex_count; ++k) {
-    const bool outside = overlapping && unit_frame[k].squaredNorm() > 1.0;
+    const double rho2 = unit_frame[k].squaredNorm();
+    const bool outside = overlapping && rho2 > 1.0;
+    if (outside && beyond_best(rho2)) continue;
     const int found = point_ellipsoid_normals<3>(s, q[k], normals3, !outside);
     for (int i = 0; i < found; ++i) {
       if (consider(normals3[i])) return contact;
@@ -305,7 +336,9 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
       const Vec3 w0 = unit_frame[k0], w = unit_frame[k1] - w0;
       const double w2 = w.squaredNorm();
       const Vec3 nearest = w2 > 0.0 ? Vec3(w0 - w * (w0.dot(w) / w2)) : w0;
-      misses = nearest.squaredNorm() > 1.0;
+      const double rho2 = nearest.squaredNorm();
+      misses = rho2 > 1.0;
+      if (misses && beyond_best(rho2)) continue;
     }
     const Vec3& q0 = q[k0];
     const Vec3 along = q[k1] - q0;
@@ -359,13 +392,9 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
   const double chord_e = 2.0 / (stretched_norm * n.cwiseQuotient(s).squaredNorm());
   const Vec3 deepest_p = deepest_e - depth * n;
   double chord_p = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < p.faces().size(); ++f) {
-    const Vec3 m = relative * Vec3(normals[f]);
-    const double rate = m.dot(n);
-    if (rate > 0.0) {
-      const double plane = sat_face_offset(p, f) * inv_scale + m.dot(offset);
-      chord_p = std::min(chord_p, (plane - m.dot(deepest_p)) / rate);
-    }
+  for (std::size_t f = 0; f < face_count; ++f) {
+    const double rate = face_normal[f].dot(n);
+    if (rate > 0.0) chord_p = std::min(chord_p, (face_offset[f] - face_normal[f].dot(deepest_p)) / rate);
   }
   // Distances back from E's deepest point: E covers [0, chord_e], P covers [depth - chord_p, depth].
   const double near_end = std::max(0.0, depth - chord_p), far_end = std::min(chord_e, depth);

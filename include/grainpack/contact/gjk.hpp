@@ -21,6 +21,9 @@ struct GjkDistance {
   Vec3 closest = Vec3::Zero();
   bool inside = false;       ///< origin inside the set, or within the absolute tolerance of it
   bool converged = true;     ///< false if the iteration cap was reached
+  /// A proven lower bound of the distance (the best v . w / |v|): with `distance` it brackets the
+  /// answer also when the iteration cap was reached (curved shapes converge only linearly).
+  double lower_bound = 0.0;
 };
 
 /// Closest point of the simplex w[0..count) to the origin; keeps only its supporting vertices.
@@ -168,6 +171,7 @@ GjkDistance gjk_origin_distance(const SupportFunction& support, const Vec3& star
     }
     const Vec3 p = support(Vec3(-v));
     const double vp = v.dot(p);
+    if (vp > 0.0) out.lower_bound = std::max(out.lower_bound, vp / std::sqrt(v2));
     if (vp > 0.0 && vp * vp > give_up_beyond * give_up_beyond * v2) {
       out.distance = vp / std::sqrt(v2);
       out.closest = v;

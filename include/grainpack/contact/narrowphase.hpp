@@ -72,13 +72,16 @@ Contact sphere_convex(const Sphere& a, const Pose& pa, const B& b, const Pose& p
                                               settings.dist_tolerance, radius,
                                               static_cast<int>(settings.gjk_max_iterations));
   if (!gjk.inside) {
+    // At the iteration cap the distance is still bracketed: within 1e-6 L it is an answer (the
+    // accuracy of the general path on curved host shapes), beyond it a failure.
+    const bool bracketed = gjk.converged || gjk.distance - gjk.lower_bound <= 1e-6 * scale;
     if (!(gjk.distance < radius)) {
-      if (!gjk.converged) contact.status = ContactStatus::failed;
+      if (!bracketed && !(gjk.lower_bound >= radius)) contact.status = ContactStatus::failed;
       return contact;
     }
     const Vec3 n_local = gjk.closest / gjk.distance;  // from the centre to B's nearest point
     const Vec3 n = rotation * n_local;
-    contact.status = gjk.converged ? ContactStatus::overlap : ContactStatus::failed;
+    contact.status = bracketed ? ContactStatus::overlap : ContactStatus::failed;
     contact.depth = radius - gjk.distance;
     contact.normal = n;
     const Vec3 nearest_b = pa.position + n * gjk.distance;
