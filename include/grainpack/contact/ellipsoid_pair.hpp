@@ -377,15 +377,19 @@ inline Contact ellipsoid_pair_contact(const EllipsoidForm& a, const EllipsoidFor
   contact.normal = n;
   // Deepest points: the support points of A along n and of B along -n, R S^2 R' n / h, again in
   // the body frame. (A body whose axes underflow is a point at its centre.)
+  // S w / |w| for w = S R' n, with w scaled to order 1 first: S w overflows for semi-axes
+  // beyond 1e154 (seen: an axis of 1.7e300 gave a NaN point).
   const auto support_offset = [](const EllipsoidForm& e, const Vec3& direction) {
     const Vec3 w = e.semi_axes.cwiseProduct(e.rotation.transpose() * direction);
-    const double h = w.norm();
-    return h > 0.0 ? Vec3(e.rotation * (e.semi_axes.cwiseProduct(w) / h)) : Vec3(Vec3::Zero());
+    const double largest = w.cwiseAbs().maxCoeff();
+    if (!(largest > 0.0) || !std::isfinite(largest)) return Vec3(Vec3::Zero());
+    return Vec3(e.rotation * e.semi_axes.cwiseProduct(Vec3(w / largest).normalized()));
   };
   const Vec3 deepest_a = a.position + support_offset(a, n);
   const Vec3 deepest_b = b.position - support_offset(b, n);
   // The midpoint is symmetric in its arguments (0.5 (x + y)), so the point is too.
   contact.point = midpoint(deepest_a, deepest_b);
+  if (!contact.point.allFinite()) contact.point = midpoint(a.position, b.position);
   return contact;
 }
 
