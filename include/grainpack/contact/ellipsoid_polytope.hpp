@@ -154,7 +154,7 @@ int point_ellipsoid_normals(const Eigen::Matrix<double, N, 1>& alpha,
     lo = std::max(lo, std::abs(a[k] * q[k]) - gap[k]);
     norm2 += a[k] * a[k] * q[k] * q[k];
   }
-  const double hi = std::sqrt(norm2);
+  const double hi = std::max(lo, std::sqrt(norm2));  // sqrt(x^2) may round below |x| = lo
   // residual(lo) >= 0 by construction; rounding may show it negative when the root is at lo
   // (a point on a principal axis: only one term is nonzero).
   if (nearest && hi > 0.0 && lo <= hi) {
