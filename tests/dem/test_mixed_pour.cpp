@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "support/test_shapes.hpp"
 #include "grainpack/dem/walls.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/random.hpp"
@@ -85,6 +88,35 @@ TEST_CASE("World: gravel among crushed rock pours with every contact resolved", 
   double highest = 0.0;
   for (std::size_t id = 0; id < is_gravel.size(); ++id) highest = std::max(highest, world.pose(id).position.z());
   CHECK(highest < (side - 0.5) * spacing);
+}
+
+TEST_CASE("World: a contact the narrowphase could not resolve stops the step, never applied", "[dem]") {
+  // Two host capsules (libccd's path) crossing deeply, with a support-call budget of 6 that
+  // leaves EPA's bracket far wider than its answer in both argument orders: the step throws
+  // naming the pair, and the bodies have not moved.
+  WorldDef def{.gravity = Vec3::Zero(), .max_overlap = 2.0};  // the crossing is deep on purpose
+  def.narrowphase.max_support_calls = 6;
+  World<grainpack_test::Capsule> world(def, {Material{}});
+  const grainpack_test::Capsule capsule{2e-3, 1e-3};
+  world.add(capsule, Pose{Vec3::Zero()});
+  world.add(capsule, Pose{Vec3(0.4e-3, 0.0, 0.0), Eigen::Quaterniond(Eigen::AngleAxisd(1.2, Vec3::UnitX()))});
+  const Pose before = world.pose(1);
+  try {
+    world.step();
+    FAIL("the step applied a contact it could not resolve");
+  } catch (const std::runtime_error& error) {
+    const std::string message = error.what();
+    CHECK(message.find("particles 0 and 1") != std::string::npos);
+    CHECK(message.find("not applied") != std::string::npos);
+  }
+  CHECK(world.narrowphase_failures() >= 1);
+  CHECK(world.pose(1).position == before.position);
+  // The same pair with the default budget is resolved (EPA's bracket within 2% of its depth).
+  World<grainpack_test::Capsule> resolved(WorldDef{.gravity = Vec3::Zero(), .max_overlap = 2.0}, {Material{}});
+  resolved.add(capsule, Pose{Vec3::Zero()});
+  resolved.add(capsule, before);
+  REQUIRE_NOTHROW(resolved.step());
+  CHECK(resolved.contact_count() == 1);
 }
 
 }  // namespace mixed_pour_tests
