@@ -255,7 +255,8 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
   if (consider(offset)) return contact;
 
   // The overlap decision is affine invariant: E is the unit ball in the frame x / s, where P
-  // stays a polytope, so GJK's distance from the origin to P there decides it exactly.
+  // stays a polytope, so GJK's distance from the origin to P there decides it, up to GJK's
+  // rounding; either verdict is used only with a certificate (below).
   std::array<Vec3, sat_max_vertices> unit_frame;
   for (std::size_t k = 0; k < vertex_count; ++k) unit_frame[k] = q[k].cwiseQuotient(s);
   const auto unit_frame_support = [&](const Vec3& d) {
@@ -283,10 +284,6 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
     if (consider(Vec3(gjk.closest.cwiseQuotient(s)))) return contact;
     trusted = false;
   }
-  // An overlapping pair's minimiser is a positive local minimum of h_E(u) - q . u; for a point
-  // q outside E the nearest normal is negative (it would separate), so only the far-side
-  // minima, between the two smallest poles, remain (they exist for flat E: its evolute reaches
-  // far outside). The same holds in 2D for an edge whose line misses E.
   // P's faces in E's frame: unit normal m and offset, m . x <= offset inside.
   const auto& normals = p.face_normals();
   const std::size_t face_count = p.faces().size();
@@ -304,6 +301,10 @@ Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const 
     }
     return true;
   };
+  // For an overlapping pair the minimiser is a positive local minimum of h_E(u) - q . u; for a
+  // point q outside E the nearest normal is negative (it would separate), so only the far-side
+  // minima, between the two smallest poles, remain (they exist for flat E: its evolute reaches
+  // far outside). The same holds in 2D for an edge whose line misses E.
   const bool overlapping = trusted && (gjk.inside ? inside_p(Vec3::Zero())
                                                   : gjk.distance < 1.0 - margin && inside_p(s.cwiseProduct(gjk.closest)));
 
