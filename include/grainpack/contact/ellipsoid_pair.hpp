@@ -242,9 +242,19 @@ struct EllipsoidPairResult {
 /// arbitrarily close to u0: not a local minimum. So u0 minimises h_L, hence h_D = h_L + R, on
 /// the sphere. (Also: the Riemannian Hessian K - m I >= (R - m) I there, so every stationary
 /// point with m < R is a strict local minimum.)
-inline bool ellipsoid_pair_certified(const EllipsoidForm& a, const EllipsoidForm& b, double value) {
+/// The argument needs a true local minimum: Newton also stops where no descent is left in double
+/// precision, which on a disc flat to rounding can be a point on its rim's kink with a steep
+/// gradient (seen: 0.0101 reported for a touching pair). So the tangent gradient at u must
+/// vanish to 1e-9 of the pair size as well.
+inline bool ellipsoid_pair_certified(const EllipsoidForm& a, const EllipsoidForm& b, double value,
+                                     const EllipsoidPairFunction& f, const Vec3& u, double scale) {
   // Margin for rounding of f (~1e-16 of the sizes): a near-tie goes to the multi-start path.
-  return value <= (a.curvature + b.curvature) * (1.0 - 1e-12);
+  if (!(value <= (a.curvature + b.curvature) * (1.0 - 1e-12))) return false;
+  Vec3 e1, e2;
+  ellipsoid_pair_basis(u, e1, e2);
+  double g1, g2, h11, h12, h22;
+  f.tangent_model(u, e1, e2, g1, g2, h11, h12, h22);
+  return std::sqrt(g1 * g1 + g2 * g2) <= 1e-9 * scale;
 }
 
 /// Deterministic order of two forms (position, then semi-axes, then rotation, lexicographic).
@@ -283,7 +293,7 @@ inline EllipsoidPairResult ellipsoid_pair_minimum_ordered(const EllipsoidForm& a
   double best = ellipsoid_pair_newton(f, u, scale, 50, converged);
   Vec3 best_u = u;
   bool best_converged = converged;
-  if (best < 0.0 || (converged && ellipsoid_pair_certified(a, b, best))) {
+  if (best < 0.0 || (converged && ellipsoid_pair_certified(a, b, best, f, best_u, scale))) {
     result.value = best;
     result.normal = best_u;
     result.converged = converged;
@@ -339,7 +349,7 @@ inline EllipsoidPairResult ellipsoid_pair_minimum_ordered(const EllipsoidForm& a
       best_converged = converged;
     }
     if (best < 0.0) break;  // a separating axis
-    if (best_converged && ellipsoid_pair_certified(a, b, best)) {
+    if (best_converged && ellipsoid_pair_certified(a, b, best, f, best_u, scale)) {
       result.certified = true;
       break;
     }
