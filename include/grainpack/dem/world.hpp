@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/contact/plane.hpp"
 #include "grainpack/detail/validate.hpp"
+#include "grainpack/executor.hpp"
 #include "grainpack/dem/contact_laws.hpp"
 #include "grainpack/dem/material.hpp"
 #include "grainpack/dem/rigid_body.hpp"
@@ -65,6 +67,13 @@ struct WorldDef {
   double max_overlap = 0.25;
   double max_step_displacement = 0.5;
   NarrowphaseSettings narrowphase{};
+  /// Threads step() uses: 1 runs everything on the caller, 0 all hardware threads. The state
+  /// is bit for bit the same on any count (each contact writes only its own record; each
+  /// particle sums its contacts in a fixed order).
+  unsigned threads = 1;
+  /// A host's own parallel-for (its thread pool), used instead of grainpack's ThreadPool when
+  /// set; `threads` then only sizes the chunks.
+  ParallelFor parallel_for{};
 };
 
 /// Particles of one shape type in structure-of-arrays form: hot state first (read every step),
@@ -176,8 +185,10 @@ class World {
                               def_.domain.upper[a] - def_.domain.lower[a], "> 0");
       }
     }
+    if (def_.threads > 4096) detail::throw_invalid(where, "threads", def_.threads, "0 (all hardware threads) to 4096");
     if (materials_.empty()) detail::throw_invalid("World", "needs at least one material");
     for (const auto& m : materials_) validate(m);
+    executor_ = Executor(def_.threads, def_.parallel_for);
   }
 
   // ---- building the scene -------------------------------------------------------------------
@@ -271,8 +282,7 @@ class World {
       for_each_type([&](auto type) { kick_and_drift(std::get<type()>(sets_), h, dt); });
       for (auto& w : walls_) w.plane.offset += w.plane.normal.dot(w.velocity) * dt;
       if (needs_rebuild_) rebuild_neighbors();
-      compute_forces(this_step);
-      for_each_type([&](auto type) { final_kick(std::get<type()>(sets_), h, dt, this_step); });
+      compute_forces(this_step, true);
       step_count_ = this_step;
       time_ += dt;
     }
@@ -340,6 +350,14 @@ class World {
   }
 
   const WorldDef& def() const { return def_; }
+  /// Changes the threads step() uses, as WorldDef::threads and parallel_for do (e.g. after
+  /// load_checkpoint, which builds a World on one thread). The state is unaffected.
+  void set_threads(unsigned threads, ParallelFor parallel_for = {}) {
+    if (threads > 4096) detail::throw_invalid("World::set_threads", "threads", threads, "0 (all hardware threads) to 4096");
+    def_.threads = threads;
+    def_.parallel_for = std::move(parallel_for);
+    executor_ = Executor(def_.threads, def_.parallel_for);
+  }
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<Wall>& walls() const { return walls_; }
   /// Force the particles exerted on wall `index` in the last force evaluation, N.
@@ -408,7 +426,10 @@ class World {
     return energy;
   }
   /// Energy stored in the contact springs at the last force evaluation, J.
-  double elastic_energy() const { return elastic_energy_; }
+  double elastic_energy() const {
+    refresh_sums();
+    return elastic_energy_;
+  }
   /// -sum m g . x, J (zero level at the origin).
   double gravitational_energy() const {
     double energy = 0.0;
@@ -422,7 +443,10 @@ class World {
   }
 
   /// Number of touching pairs and particle-wall contacts at the last force evaluation.
-  std::size_t contact_count() const { return contact_count_; }
+  std::size_t contact_count() const {
+    refresh_sums();
+    return contact_count_;
+  }
   /// Narrowphase queries that did not converge, since creation. None is applied: each was
   /// answered by the other argument order, or the step stopped with an error.
   std::size_t narrowphase_failures() const { return narrowphase_failures_; }
@@ -449,8 +473,11 @@ class World {
     for_each_type_pair([&](auto ta, auto tb) {
       const auto& a = std::get<ta()>(sets_);
       const auto& b = std::get<tb()>(sets_);
-      for (const auto& e : pairs_[ta() * type_count + tb()]) {
-        if (e.touching) add(e.overlap / std::min(a.contact_radius[e.a], b.contact_radius[e.b]));
+      const auto& list = pairs_[ta() * type_count + tb()];
+      const auto& outputs = pair_out_[ta() * type_count + tb()];
+      for (std::size_t p = 0; p < list.size(); ++p) {
+        const PairState& e = list[p];
+        if (e.touching) add(outputs[p].overlap / std::min(a.contact_radius[e.a], b.contact_radius[e.b]));
       }
     });
     for_each_type([&](auto type) {
@@ -521,6 +548,7 @@ class World {
   /// The rest of the configuration (WorldDef, materials) is the caller's to store.
   template <class Archive>
   void save_state(Archive& archive) const {
+    refresh_sums();
     visit_state(*this, archive);
   }
   /// The inverse of save_state, into a World constructed with the same WorldDef and materials:
@@ -528,7 +556,9 @@ class World {
   template <class Archive>
   void load_state(Archive& archive) {
     visit_state(*this, archive);
+    sums_valid_ = true;  // the loaded energy and count are those of the loaded contacts
     check_loaded_state(archive);
+    build_incidence();  // a function of the pair lists, as the rebuild makes it
     tables_valid_ = false;  // pure functions of the materials, rebuilt at the next step
     pair_constants_valid_ = false;  // and of the pair lists
   }
@@ -536,13 +566,17 @@ class World {
   /// The contacts of the last force evaluation.
   std::vector<ContactRecord> contacts() const {
     std::vector<ContactRecord> out;
-    out.reserve(contact_count_);
+    out.reserve(contact_count());
     for_each_type_pair([&](auto ta, auto tb) {
       const auto& a = std::get<ta()>(sets_);
       const auto& b = std::get<tb()>(sets_);
-      for (const auto& e : pairs_[ta() * type_count + tb()]) {
+      const auto& list = pairs_[ta() * type_count + tb()];
+      const auto& outputs = pair_out_[ta() * type_count + tb()];
+      for (std::size_t p = 0; p < list.size(); ++p) {
+        const PairState& e = list[p];
         if (!e.touching) continue;
-        out.push_back({a.id[e.a], b.id[e.b], false, e.overlap, e.point, e.normal, e.force});
+        const PairOutput& o = outputs[p];
+        out.push_back({a.id[e.a], b.id[e.b], false, o.overlap, o.point, o.normal, o.force});
       }
     });
     for_each_type([&](auto type) {
@@ -577,10 +611,15 @@ class World {
                                   set.contact_radius.size(), set.material.size(), set.id.size()});
     });
     ar.sequence(self.where_, [&](auto& at) { ar(at.type), ar(at.index); });
-    for (auto& list : self.pairs_) {
-      ar.sequence(list, [&](auto& e) {
-        ar(e.a), ar(e.b), ar(e.touching), ar(e.overlap), ar(e.history), ar(e.point), ar(e.normal),
-            ar(e.force);
+    for (std::size_t k = 0; k < self.pairs_.size(); ++k) {
+      auto& outputs = self.pair_out_[k];
+      std::size_t p = 0;
+      if constexpr (!std::is_const_v<Self>) outputs.clear();
+      ar.sequence(self.pairs_[k], [&](auto& e) {
+        if constexpr (!std::is_const_v<Self>) outputs.emplace_back();
+        auto& o = outputs[p++];
+        ar(e.a), ar(e.b), ar(e.touching), ar(o.overlap), ar(e.history), ar(o.point), ar(o.normal),
+            ar(o.force);
       });
     }
     for (auto& list : self.wall_states_) {
@@ -651,13 +690,12 @@ class World {
     }
   }
 
+  /// A candidate pair's hot record, read every step: ids, hint and the tangential spring.
   struct PairState {
     std::uint32_t a = 0, b = 0;  // local indices in the two types
     bool touching = false;
-    PairHint hint{};  // narrowphase speed only, not in checkpoints; in the padding before overlap
-    double overlap = 0.0;
+    PairHint hint{};  // narrowphase speed only, not in checkpoints
     Vec3 history = Vec3::Zero();
-    Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
     // Not touching means a zero history (every path that clears `touching` zeroes it), so the
     // many slots that were apart already (most candidates, most particle-wall slots) are only read.
     void separate() {
@@ -666,6 +704,19 @@ class World {
         history.setZero();
       }
     }
+  };
+  /// A touching pair's outputs (parallel to pairs_), valid while `touching`: written by the
+  /// pair, then read by each of its two particles, which sum them in a fixed order.
+  struct PairOutput {
+    double overlap = 0.0;
+    Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();  // force on B
+    Vec3 torque_a = Vec3::Zero(), torque_b = Vec3::Zero();  // A receives -torque_a
+    double elastic_energy = 0.0;
+  };
+  /// Where particle i of a type meets a pair: its list, B's side or A's, and the index in it.
+  struct Incidence {
+    std::uint32_t list_and_side;  // list * 2 + (1 if the particle is B)
+    std::uint32_t index;
   };
   /// Per candidate pair, what the law needs that does not change while the pair exists (the
   /// same expressions the law would evaluate per step). Scratch: rebuilt from the state.
@@ -679,6 +730,7 @@ class World {
   struct WallState {
     bool touching = false;
     double overlap = 0.0;
+    double elastic_energy = 0.0;
     Vec3 history = Vec3::Zero();
     Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
     // Not touching means a zero history (every path that clears `touching` zeroes it), so the
@@ -819,7 +871,7 @@ class World {
         auto& set = std::get<type()>(sets_);
         update_angular_velocity(set);
       });
-      compute_forces(step_count_);
+      compute_forces(step_count_, false);
     }
   }
 
@@ -858,6 +910,7 @@ class World {
     grid_.find_pairs(centres_, radii_, def_.domain, candidates_);
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       old_pairs_[k].swap(pairs_[k]);
+      old_pair_out_[k].swap(pair_out_[k]);
       pairs_[k].clear();
     }
     for (const CandidatePair& c : candidates_) {
@@ -871,25 +924,51 @@ class World {
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       const auto& old = old_pairs_[k];
       auto& now = pairs_[k];
+      pair_out_[k].assign(now.size(), PairOutput{});
       std::size_t o = 0;
-      for (auto& e : now) {
+      for (std::size_t p = 0; p < now.size(); ++p) {
+        PairState& e = now[p];
         while (o < old.size() && (old[o].a < e.a || (old[o].a == e.a && old[o].b < e.b))) ++o;
         if (o < old.size() && old[o].a == e.a && old[o].b == e.b) {
-          const PairState& prior = old[o];
-          e.history = prior.history;
-          e.touching = prior.touching;
-          e.overlap = prior.overlap;
-          e.point = prior.point;
-          e.normal = prior.normal;
-          e.force = prior.force;
-          e.hint = prior.hint;
+          e = old[o];
+          pair_out_[k][p] = old_pair_out_[k][o];
         }
       }
     }
+    build_incidence();
     needs_rebuild_ = false;
     contraction_since_rebuild_ = 1.0;
     ++neighbor_rebuilds_;
     refresh_pair_constants();
+  }
+
+  /// For each particle, its candidate pairs in the order of the pair lists (list by list, then
+  /// by index): the order in which it sums its contact forces, the same on any thread count.
+  void build_incidence() {
+    for_each_type([&](auto type) {
+      auto& offsets = incidence_offsets_[type()];
+      offsets.assign(std::get<type()>(sets_).size() + 1, 0);
+    });
+    const auto for_each_end = [&](auto&& f) {
+      for (std::size_t k = 0; k < pairs_.size(); ++k) {
+        const std::size_t ta = k / type_count, tb = k % type_count;
+        const auto& list = pairs_[k];
+        for (std::size_t p = 0; p < list.size(); ++p) {
+          f(ta, list[p].a, Incidence{static_cast<std::uint32_t>(2 * k), static_cast<std::uint32_t>(p)});
+          f(tb, list[p].b, Incidence{static_cast<std::uint32_t>(2 * k + 1), static_cast<std::uint32_t>(p)});
+        }
+      }
+    };
+    for_each_end([&](std::size_t t, std::uint32_t i, Incidence) { ++incidence_offsets_[t][i + 1]; });
+    for (std::size_t t = 0; t < type_count; ++t) {
+      auto& offsets = incidence_offsets_[t];
+      for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+      incidence_[t].resize(offsets.back());
+      incidence_cursor_[t].assign(offsets.begin(), offsets.end() - 1);
+    }
+    for_each_end([&](std::size_t t, std::uint32_t i, Incidence at) {
+      incidence_[t][incidence_cursor_[t][i]++] = at;
+    });
   }
 
   void refresh_pair_constants() {
@@ -927,11 +1006,21 @@ class World {
 
   /// First half kick, drift, and the check whether the candidate pairs are still valid.
   template <class Set>
-  [[gnu::flatten]] void kick_and_drift(Set& set, double h, double dt) {
+  void kick_and_drift(Set& set, double h, double dt) {
+    std::atomic<bool> moved_far{false};
+    executor_.for_range(set.size(), body_grain, [&](std::size_t begin, std::size_t end) {
+      if (drift_range(set, begin, end, h, dt)) moved_far.store(true, std::memory_order_relaxed);
+    });
+    if (moved_far.load(std::memory_order_relaxed)) needs_rebuild_ = true;
+  }
+  /// The particles [begin, end); true if one moved more than half the skin since the rebuild.
+  template <class Set>
+  [[gnu::flatten]] bool drift_range(Set& set, std::size_t begin, std::size_t end, double h, double dt) const {
     const double skin = 0.5 * def_.neighbor_skin;
     const bool periodic = any_periodic();
-    auto& reference = reference_[type_of<Set>()];
-    for (std::size_t i = 0; i < set.size(); ++i) {
+    const auto& reference = reference_[type_of<Set>()];
+    bool moved_far = false;
+    for (std::size_t i = begin; i < end; ++i) {
       set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
       set.angular_momentum[i] += set.torque[i] * h;
       set.position[i] += set.velocity[i] * dt;
@@ -957,29 +1046,29 @@ class World {
       // The negated test also catches NaN: a non-finite particle forces a rebuild, and the
       // blow-up check of this step reports it.
       if (!(moved.squaredNorm() < skin * skin * set.bounding_radius[i] * set.bounding_radius[i])) {
-        needs_rebuild_ = true;
+        moved_far = true;
       }
     }
+    return moved_far;
   }
 
+  /// The second half kick of particle i, and the blow-up checks of its new state.
   template <class Set>
-  [[gnu::flatten]] void final_kick(Set& set, double h, double dt, std::size_t this_step) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
-      set.angular_momentum[i] += set.torque[i] * h;
-      set.angular_velocity[i] =
-          is_isotropic(set.inverse_moments[i])
-              ? Vec3(set.angular_momentum[i] * set.inverse_moments[i][0])
-              : angular_velocity_from_momentum(set.orientation[i] * set.principal_to_body[i],
-                                               set.angular_momentum[i], set.inverse_moments[i]);
-      const double reach = def_.max_step_displacement * set.bounding_radius[i];
-      const bool finite = set.position[i].allFinite() && set.velocity[i].allFinite() &&
-                          set.angular_momentum[i].allFinite() && set.orientation[i].coeffs().allFinite();
-      if (!finite) blow_up(this_step, set.id[i], "has a non-finite position, orientation or velocity");
-      // Squared, so that the square root is taken only for the message.
-      if (!(set.velocity[i].squaredNorm() * (dt * dt) <= reach * reach)) {
-        run_away(this_step, set.id[i], set.velocity[i].norm(), dt, set.bounding_radius[i]);
-      }
+  [[gnu::always_inline]] void final_kick(Set& set, std::size_t i, double h, double dt, std::size_t this_step) const {
+    set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
+    set.angular_momentum[i] += set.torque[i] * h;
+    set.angular_velocity[i] =
+        is_isotropic(set.inverse_moments[i])
+            ? Vec3(set.angular_momentum[i] * set.inverse_moments[i][0])
+            : angular_velocity_from_momentum(set.orientation[i] * set.principal_to_body[i],
+                                             set.angular_momentum[i], set.inverse_moments[i]);
+    const double reach = def_.max_step_displacement * set.bounding_radius[i];
+    const bool finite = set.position[i].allFinite() && set.velocity[i].allFinite() &&
+                        set.angular_momentum[i].allFinite() && set.orientation[i].coeffs().allFinite();
+    if (!finite) blow_up(this_step, set.id[i], "has a non-finite position, orientation or velocity");
+    // Squared, so that the square root is taken only for the message.
+    if (!(set.velocity[i].squaredNorm() * (dt * dt) <= reach * reach)) {
+      run_away(this_step, set.id[i], set.velocity[i].norm(), dt, set.bounding_radius[i]);
     }
   }
 
@@ -1006,6 +1095,11 @@ class World {
 
   // ---- forces ---------------------------------------------------------------------------------
 
+  // Items per parallel chunk: a pair or a particle costs 20 ns to a few us, a chunk's dispatch
+  // about a microsecond.
+  static constexpr std::size_t pair_grain = 256;
+  static constexpr std::size_t body_grain = 256;
+
   ContactForce law_force(const ContactKinematics& k, std::uint32_t ma, std::uint32_t mb,
                          const Vec3& history) const {
     const std::size_t index = ma * materials_.size() + mb;
@@ -1027,33 +1121,66 @@ class World {
     return contact_force(k, linear_[constants.law], history, time_step_);
   }
 
-  void compute_forces(std::size_t this_step) {
+  /// One force evaluation, in two passes that each run on every thread: (1) every candidate
+  /// pair computes its contact into its own record; (2) every particle sums gravity, its pairs
+  /// (in incidence order) and its walls, applies the local damping and, with `kick`, takes the
+  /// second half kick of the step. The sums run in the order the serial loop added them, so the
+  /// forces are bit for bit those of one thread. An error is the one the serial loop would
+  /// have met first: pairs in list order, then wall contacts, then the kicks, by particle id
+  /// order within each.
+  void compute_forces(std::size_t this_step, bool kick) {
+    sums_valid_ = false;
+    detail::FirstFailure failure;
+    std::atomic<std::size_t> failures{0};
+    for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(this_step, failure, failures); });
+    narrowphase_failures_ += failures.load(std::memory_order_relaxed);
+    failure.rethrow();
+    std::size_t first = 0;
+    const std::size_t total = size();
     for_each_type([&](auto type) {
-      auto& set = std::get<type()>(sets_);
-      for (std::size_t i = 0; i < set.size(); ++i) {
-        set.force[i] = def_.gravity / set.inverse_mass[i];
-        set.torque[i].setZero();
-      }
+      body_forces<type()>(this_step, first, total, kick, failure);
+      first += std::get<type()>(sets_).size();
     });
-    elastic_energy_ = 0.0;
-    contact_count_ = 0;
-    for (auto& f : wall_force_) f.setZero();
-    for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(this_step); });
-    for_each_type([&](auto type) { wall_forces<type()>(this_step); });
-    if (def_.local_damping > 0.0) {
-      const double lambda = def_.local_damping;
+    failure.rethrow();
+    // Each wall's force in particle order, as the serial loop added it.
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      Vec3 sum = Vec3::Zero();
       for_each_type([&](auto type) {
-        auto& set = std::get<type()>(sets_);
-        for (std::size_t i = 0; i < set.size(); ++i) {
-          for (int c = 0; c < 3; ++c) {
-            set.force[i][c] -= lambda * std::abs(set.force[i][c]) * sign(set.velocity[i][c]);
-            set.torque[i][c] -= lambda * std::abs(set.torque[i][c]) * sign(set.angular_velocity[i][c]);
-          }
+        const auto& states = wall_states_[type()];
+        for (std::size_t k = w; k < states.size(); k += walls_.size()) {
+          if (states[k].touching) sum += states[k].force;
         }
       });
+      wall_force_[w] = sum;
     }
     forces_valid_ = true;
   }
+
+  /// elastic_energy_ and contact_count_ from the records, in the order of the serial loop.
+  void refresh_sums() const {
+    if (sums_valid_) return;
+    double energy = 0.0;
+    std::size_t touching = 0;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const auto& list = pairs_[k];
+      for (std::size_t p = 0; p < list.size(); ++p) {
+        if (!list[p].touching) continue;
+        energy += pair_out_[k][p].elastic_energy;
+        ++touching;
+      }
+    }
+    for (const auto& states : wall_states_) {
+      for (const WallState& state : states) {
+        if (!state.touching) continue;
+        energy += state.elastic_energy;
+        ++touching;
+      }
+    }
+    elastic_energy_ = energy;
+    contact_count_ = touching;
+    sums_valid_ = true;
+  }
+
   static double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
   bool any_periodic() const {
@@ -1085,33 +1212,50 @@ class World {
                              " of its equivalent radius (limit " + detail::to_text(def_.max_overlap) + ")");
   }
 
-  /// Sphere-sphere pairs: the same contact and law as the general path below, written so that
-  /// it inlines: squared-distance rejection, no periodic image when no axis is periodic, and
-  /// the Hertz-Mindlin law with sqrt(R*) taken once (detail::hertz_mindlin_force).
+  /// The contacts of the pairs of types TA <= TB, on every thread.
   template <std::size_t TA, std::size_t TB>
-  [[gnu::flatten]] void sphere_pair_forces(std::size_t this_step) {
-    auto& a = std::get<TA>(sets_);
-    auto& b = std::get<TB>(sets_);
-    const bool periodic = any_periodic();
-    double energy = elastic_energy_;  // locals: the force writes could alias the members
-    std::size_t touching = contact_count_;
-    auto& pair_list = pairs_[TA * type_count + TB];
-    const auto& constants_list = pair_constants_[TA * type_count + TB];
-    for (PairState& e : pair_list) {
-      const std::size_t i = e.a, j = e.b;
-      const Vec3& xa = a.position[i];
-      const Vec3 xb = periodic ? nearest_image(xa, b.position[j]) : b.position[j];
+  void pair_forces(std::size_t this_step, detail::FirstFailure& failure, std::atomic<std::size_t>& failures) {
+    constexpr std::size_t list = TA * type_count + TB;
+    executor_.for_range(pairs_[list].size(), pair_grain, [&](std::size_t begin, std::size_t end) {
+      std::size_t unconverged = 0;
+      for (std::size_t p = begin; p < end; ++p) {
+        try {
+          pair_contact<TA, TB>(this_step, p, unconverged);
+        } catch (...) {
+          failure.record((list << 32) + p);
+          break;  // the rest of the chunk comes later in the serial order
+        }
+      }
+      if (unconverged > 0) failures.fetch_add(unconverged, std::memory_order_relaxed);
+    });
+  }
+
+  /// Pair p of the list (TA, TB): its contact and force into pairs_ and pair_out_ only.
+  template <std::size_t TA, std::size_t TB>
+  [[gnu::flatten]] void pair_contact(std::size_t this_step, std::size_t p, std::size_t& unconverged) {
+    using SA = std::tuple_element_t<TA, std::tuple<Shapes...>>;
+    using SB = std::tuple_element_t<TB, std::tuple<Shapes...>>;
+    constexpr std::size_t list = TA * type_count + TB;
+    const auto& a = std::get<TA>(sets_);
+    const auto& b = std::get<TB>(sets_);
+    PairState& e = pairs_[list][p];
+    const std::size_t i = e.a, j = e.b;
+    const Vec3& xa = a.position[i];
+    Contact c;
+    Vec3 xb;
+    if constexpr (detail::is_sphere_v<SA> && detail::is_sphere_v<SB>) {
+      // detail::sphere_sphere inlined: squared-distance rejection, no periodic image when no
+      // axis is periodic, and no rescaling where |delta|^2 is a normal number (the rescaling
+      // guards against subnormal squares): one square root and one division.
+      xb = any_periodic() ? nearest_image(xa, b.position[j]) : b.position[j];
       const double ra = a.shape[i].radius(), rb = b.shape[j].radius();
       const double reach = ra + rb;
       const Vec3 delta = xb - xa;
       const double distance2 = delta.squaredNorm();
       if (!(distance2 < reach * reach)) {
         e.separate();
-        continue;
+        return;
       }
-      // detail::sphere_sphere, without its rescaling where |delta|^2 is a normal number (the
-      // rescaling guards against subnormal squares): one square root and one division.
-      Contact c;
       if (distance2 > 1e-200) {
         const double distance = std::sqrt(distance2);
         c.status = ContactStatus::overlap;
@@ -1121,76 +1265,33 @@ class World {
       } else {
         c = detail::sphere_sphere(ra, xa, rb, xb);
       }
-      if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
-        e.separate();
-        continue;
-      }
-      energy += apply_pair_contact(this_step, a, i, xa, b, j, xb, c,
-                                   constants_list[&e - pair_list.data()], e);
-      ++touching;
-    }
-    elastic_energy_ = energy;
-    contact_count_ = touching;
-  }
-
-  template <std::size_t TA, std::size_t TB>
-  void pair_forces(std::size_t this_step) {
-    using SA = std::tuple_element_t<TA, std::tuple<Shapes...>>;
-    using SB = std::tuple_element_t<TB, std::tuple<Shapes...>>;
-    if constexpr (detail::is_sphere_v<SA> && detail::is_sphere_v<SB>) {
-      sphere_pair_forces<TA, TB>(this_step);
     } else {
-      general_pair_forces<TA, TB>(this_step);
-    }
-  }
-
-  template <std::size_t TA, std::size_t TB>
-  void general_pair_forces(std::size_t this_step) {
-    auto& a = std::get<TA>(sets_);
-    auto& b = std::get<TB>(sets_);
-    auto& pair_list = pairs_[TA * type_count + TB];
-    const auto& constants_list = pair_constants_[TA * type_count + TB];
-    for (PairState& e : pair_list) {
-      const std::size_t i = e.a, j = e.b;
-      const Vec3& xa = a.position[i];
-      const Vec3 xb = nearest_image(xa, b.position[j]);
+      xb = nearest_image(xa, b.position[j]);
       const double reach = a.bounding_radius[i] + b.bounding_radius[j];
       if (!((xb - xa).squaredNorm() < reach * reach)) {  // cheap exact rejection
         e.separate();
-        continue;
+        return;
       }
-      Contact c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j],
-                          Pose{xb, b.orientation[j]}, def_.narrowphase, &e.hint);
+      c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j], Pose{xb, b.orientation[j]},
+                  def_.narrowphase, &e.hint);
       if (c.status == ContactStatus::failed) {
         // A failed answer's depth is only an estimate (libccd's bound can be a whole grain):
         // never applied. The other argument order walks a different simplex.
-        ++narrowphase_failures_;
+        ++unconverged;
         c = detail::swapped(collide(b.shape[j], Pose{xb, b.orientation[j]}, a.shape[i],
                                     Pose{xa, a.orientation[i]}, def_.narrowphase));
         if (c.status == ContactStatus::failed) unresolved_contact(this_step, a.id[i], b.id[j]);
       }
-      if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
-        e.separate();
-        continue;
-      }
-      elastic_energy_ += apply_pair_contact(this_step, a, i, xa, b, j, xb, c,
-                                            constants_list[&e - pair_list.data()], e);
-      ++contact_count_;
     }
-  }
-
-  /// The contact law for one touching pair (xb: b's image nearest a): checks the overlap,
-  /// records the contact in `e`, adds the equal and opposite forces and torques, and returns
-  /// the elastic energy. Shared by the sphere and the general pair paths.
-  template <class SetA, class SetB>
-  [[gnu::always_inline]] double apply_pair_contact(std::size_t this_step, SetA& a, std::size_t i,
-                                                   const Vec3& xa, SetB& b, std::size_t j,
-                                                   const Vec3& xb, const Contact& c,
-                                                   const PairConstants& constants, PairState& e) {
+    if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
+      e.separate();
+      return;
+    }
     const double ra = a.contact_radius[i], rb = b.contact_radius[j];
     if (!(c.depth <= def_.max_overlap * std::min(ra, rb))) {
       pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ra, rb));
     }
+    const PairConstants& constants = pair_constants_[list][p];
     const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
     const Vec3& wa = a.angular_velocity[i];
     const Vec3& wb = b.angular_velocity[j];
@@ -1206,66 +1307,104 @@ class World {
     const ContactForce f = pair_law_force(k, constants, e.history);
     e.history = f.tangential_displacement;
     e.touching = true;
-    e.overlap = c.depth;
-    e.point = c.point;
-    e.normal = c.normal;
-    e.force = f.force;
-    b.force[j] += f.force;
-    b.torque[j] += arm_b.cross(f.force) + f.rolling_torque;
-    a.force[i] -= f.force;
-    a.torque[i] -= arm_a.cross(f.force) + f.rolling_torque;
-    return f.elastic_energy;
+    PairOutput& o = pair_out_[list][p];
+    o.overlap = c.depth;
+    o.point = c.point;
+    o.normal = c.normal;
+    o.force = f.force;
+    o.torque_a = arm_a.cross(f.force) + f.rolling_torque;
+    o.torque_b = arm_b.cross(f.force) + f.rolling_torque;
+    o.elastic_energy = f.elastic_energy;
   }
 
+  /// The particles of type T, on every thread: gravity, pair forces, walls, damping, and the
+  /// final half kick with `kick`. `first` is the type's first position in the serial order.
   template <std::size_t T>
-  [[gnu::flatten]] void wall_forces(std::size_t this_step) {
-    if (walls_.empty()) return;
+  void body_forces(std::size_t this_step, std::size_t first, std::size_t total, bool kick,
+                   detail::FirstFailure& failure) {
     auto& set = std::get<T>(sets_);
-    auto& states = wall_states_[T];
-    const std::size_t walls = walls_.size();
-    double energy = elastic_energy_;  // locals: the force writes could alias the members
-    std::size_t touching = contact_count_;
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      for (std::size_t w = 0; w < walls; ++w) {
-        WallState& state = states[i * walls + w];
-        const Wall& wall = walls_[w];
-        if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
-          state.separate();
-          continue;
+    const double h = 0.5 * time_step_, dt = time_step_;
+    executor_.for_range(set.size(), body_grain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        std::size_t key = first + i;  // wall contacts before every kick, as in the serial loop
+        try {
+          body_force<T>(this_step, i);
+          key += total;
+          if (kick) final_kick(set, i, h, dt, this_step);
+        } catch (...) {
+          failure.record(key);  // go on: a later particle's wall error comes before this kick's
         }
-        const Contact c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
-        if (c.status != ContactStatus::overlap || !(c.depth > 0.0)) {
-          state.separate();
-          continue;
-        }
-        const double r = set.contact_radius[i];
-        if (!(c.depth <= def_.max_overlap * r)) wall_overlap_blow_up(this_step, set.id[i], w, c.depth / r);
-        const Vec3 arm = c.point - set.position[i];
-        ContactKinematics k;
-        k.overlap = c.depth;
-        k.normal = c.normal;  // from the particle (A) into the wall (B)
-        k.relative_velocity = wall.velocity - set.velocity[i] - set.angular_velocity[i].cross(arm);
-        k.relative_angular_velocity = -set.angular_velocity[i];
-        k.effective_mass = 1.0 / set.inverse_mass[i];
-        k.effective_radius = r;  // flat wall: 1/R* = 1/R + 0
-        k.effective_inertia = 1.0 / set.inverse_moments[i].maxCoeff();
-        k.velocity_lag = 0.5 * time_step_;
-        const ContactForce f = law_force(k, set.material[i], wall.material, state.history);
-        state.history = f.tangential_displacement;
-        state.touching = true;
-        state.overlap = c.depth;
-        state.point = c.point;
-        state.normal = c.normal;
-        state.force = f.force;
-        wall_force_[w] += f.force;
-        set.force[i] -= f.force;
-        set.torque[i] -= arm.cross(f.force) + f.rolling_torque;
-        energy += f.elastic_energy;
-        ++touching;
+      }
+    });
+  }
+
+  /// Particle i of type T: its force and torque from gravity, its pairs' records, its walls and
+  /// the local damping.
+  template <std::size_t T>
+  [[gnu::flatten]] void body_force(std::size_t this_step, std::size_t i) {
+    auto& set = std::get<T>(sets_);
+    Vec3 force = def_.gravity / set.inverse_mass[i];
+    Vec3 torque = Vec3::Zero();
+    const auto& offsets = incidence_offsets_[T];
+    const Incidence* at = incidence_[T].data();
+    for (std::uint32_t n = offsets[i], end = offsets[i + 1]; n < end; ++n) {
+      const std::uint32_t list = at[n].list_and_side >> 1;
+      if (!pairs_[list][at[n].index].touching) continue;
+      const PairOutput& o = pair_out_[list][at[n].index];
+      if (at[n].list_and_side & 1u) {
+        force += o.force;
+        torque += o.torque_b;
+      } else {
+        force -= o.force;
+        torque -= o.torque_a;
       }
     }
-    elastic_energy_ = energy;
-    contact_count_ = touching;
+    const std::size_t walls = walls_.size();
+    WallState* states = wall_states_[T].data() + i * walls;
+    for (std::size_t w = 0; w < walls; ++w) {
+      WallState& state = states[w];
+      const Wall& wall = walls_[w];
+      if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
+        state.separate();
+        continue;
+      }
+      const Contact c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
+      if (c.status != ContactStatus::overlap || !(c.depth > 0.0)) {
+        state.separate();
+        continue;
+      }
+      const double r = set.contact_radius[i];
+      if (!(c.depth <= def_.max_overlap * r)) wall_overlap_blow_up(this_step, set.id[i], w, c.depth / r);
+      const Vec3 arm = c.point - set.position[i];
+      ContactKinematics k;
+      k.overlap = c.depth;
+      k.normal = c.normal;  // from the particle (A) into the wall (B)
+      k.relative_velocity = wall.velocity - set.velocity[i] - set.angular_velocity[i].cross(arm);
+      k.relative_angular_velocity = -set.angular_velocity[i];
+      k.effective_mass = 1.0 / set.inverse_mass[i];
+      k.effective_radius = r;  // flat wall: 1/R* = 1/R + 0
+      k.effective_inertia = 1.0 / set.inverse_moments[i].maxCoeff();
+      k.velocity_lag = 0.5 * time_step_;
+      const ContactForce f = law_force(k, set.material[i], wall.material, state.history);
+      state.history = f.tangential_displacement;
+      state.touching = true;
+      state.overlap = c.depth;
+      state.point = c.point;
+      state.normal = c.normal;
+      state.force = f.force;
+      state.elastic_energy = f.elastic_energy;
+      force -= f.force;
+      torque -= arm.cross(f.force) + f.rolling_torque;
+    }
+    if (def_.local_damping > 0.0) {
+      const double lambda = def_.local_damping;
+      for (int c = 0; c < 3; ++c) {
+        force[c] -= lambda * std::abs(force[c]) * sign(set.velocity[i][c]);
+        torque[c] -= lambda * std::abs(torque[c]) * sign(set.angular_velocity[i][c]);
+      }
+    }
+    set.force[i] = force;
+    set.torque[i] = torque;
   }
 
   WorldDef def_;
@@ -1278,6 +1417,11 @@ class World {
   // Contact state.
   std::array<std::vector<PairState>, type_count * type_count> pairs_;
   std::array<std::vector<PairState>, type_count * type_count> old_pairs_;
+  std::array<std::vector<PairOutput>, type_count * type_count> pair_out_;  // parallel to pairs_
+  std::array<std::vector<PairOutput>, type_count * type_count> old_pair_out_;
+  std::array<std::vector<std::uint32_t>, type_count> incidence_offsets_;  // per particle, into incidence_
+  std::array<std::vector<Incidence>, type_count> incidence_;
+  std::array<std::vector<std::uint32_t>, type_count> incidence_cursor_;  // scratch of build_incidence
   std::array<std::vector<PairConstants>, type_count * type_count> pair_constants_;  // parallel to pairs_
   bool pair_constants_valid_ = false;
   std::array<std::vector<WallState>, type_count> wall_states_;
@@ -1294,8 +1438,9 @@ class World {
   double time_step_ = 0.0;
   double time_ = 0.0;
   std::size_t step_count_ = 0;
-  double elastic_energy_ = 0.0;
-  std::size_t contact_count_ = 0;
+  mutable double elastic_energy_ = 0.0;  // sums of the contact records, taken when asked
+  mutable std::size_t contact_count_ = 0;
+  mutable bool sums_valid_ = true;
   std::size_t narrowphase_failures_ = 0;
   std::size_t neighbor_rebuilds_ = 0;
   double contraction_since_rebuild_ = 1.0;  // product of deform() contractions
@@ -1303,6 +1448,7 @@ class World {
   bool wall_states_valid_ = false;
   bool needs_rebuild_ = true;
   bool forces_valid_ = false;
+  Executor executor_;
 };
 
 }  // namespace grainpack

@@ -524,6 +524,10 @@ W read_world_payload(const std::vector<unsigned char>& payload, const std::strin
   WorldDef def;
   std::vector<Material> materials;
   visit_configuration(def, materials, reader);
+  if (keep != nullptr) {  // threads are the machine's, not the state's: restore keeps the World's
+    def.threads = keep->def().threads;
+    def.parallel_for = keep->def().parallel_for;
+  }
   W world = [&] {
     try {
       return W(def, materials);
