@@ -1,28 +1,32 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // What it measures:
-// - BM_Step<Shape>/N: CPU time per particle-step (counter time_per_particle_step) of
-//   World::step() for a bed of N particles in four layers (spheres d = 1 mm; ellipsoids
+// - BM_Step<Shape>/N/T: wall time per particle-step (counter time_per_particle_step) of
+//   World::step() on T threads (WorldDef::threads) for a bed of N particles in four layers (spheres d = 1 mm; ellipsoids
 //   1.2 : 1 : 0.8 mm; regular octahedra of 1 mm volume-equivalent diameter) landing under gravity
 //   on a floor, x and y periodic, Hertz-Mindlin (E = 1e7 Pa, e = 0.5, mu = 0.5), at 0.2 of the
 //   Rayleigh step. Timed after 2000 steps, once the layers have landed (counter
 //   contacts_per_particle). N = 1e3 and 1e4; 1e5 with GRAINPACK_BENCH_LARGE=1 in the environment.
+//   T = 1, 2, 3, 4: the speed-up of T threads is the ratio of the T = 1 row to the T row; on a
+//   machine with fewer cores than T the row shows the cost of oversubscription.
 // - BM_EnergyError/percent: the accuracy-cost trade of the step: a periodic gas of 27 elastic,
 //   frictionless spheres (a conservative system) run for 0.02 s at time_step = percent% of the
 //   Rayleigh step; counter max_relative_energy_error next to the time.
 // - BM_PeerSceneS1: the DEM code comparison scene S1 (1000 spheres poured into
 //   a 12 x 12 x 40 mm box, 56,180 steps of 8.9 us), run once if GRAINPACK_PEER_S1 names its
 //   init_S1.xyz; writes the final x y z r to GRAINPACK_PEER_OUT when set (for analyze.py).
-//   Counters: time_per_particle_step (CPU time of the 56,180 steps / (N x steps)), the final
+//   Counters: time_per_particle_step (wall time of the 56,180 steps / (N x steps)), the final
 //   contacts and candidate pairs, and the number of neighbour-list rebuilds.
 // - BM_PeerScenePolyhedraP1: scene P1 of the same comparison (500 regular octahedra of 1 mm
 //   volume-equivalent diameter poured into a 10 x 10 mm box, walls at x, y = 0 and L and a floor,
 //   time step 8.9 us), run once if GRAINPACK_PEER_P1 names its states (x y z qw qx qy qz per
 //   line, m; from peers/yade_polyhedra_p1.py --generate, or a final state of either code for a
 //   settled bed); GRAINPACK_PEER_P1_STEPS sets the steps (default 20,000); writes the final states
-//   to GRAINPACK_PEER_OUT when set. Counters: time_per_particle_step (CPU time of the steps /
+//   to GRAINPACK_PEER_OUT when set. Counters: time_per_particle_step (wall time of the steps /
 //   (N x steps)), final contacts and overlaps (relative to the volume-equivalent radius).
+// - Both peer scenes step on GRAINPACK_BENCH_THREADS threads (default 1).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -91,6 +95,7 @@ template <class S>
 void BM_Step(benchmark::State& state) {
   const auto count = static_cast<std::size_t>(state.range(0));
   auto world = settled_bed<S>(count);
+  world.set_threads(static_cast<unsigned>(state.range(1)));
   constexpr std::size_t steps = 100;
   for (auto _ : state) world.step(steps);
   state.counters["time_per_particle_step"] = benchmark::Counter(
@@ -102,9 +107,10 @@ void BM_Step(benchmark::State& state) {
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
-  b->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+  std::vector<std::int64_t> counts{1000, 10000};
   const char* large = std::getenv("GRAINPACK_BENCH_LARGE");
-  if (large != nullptr && std::string(large) == "1") b->Arg(100000);
+  if (large != nullptr && std::string(large) == "1") counts.push_back(100000);
+  b->ArgsProduct({counts, {1, 2, 3, 4}})->ArgNames({"N", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
 BENCHMARK_TEMPLATE(BM_Step, grainpack::Sphere)->Apply(sizes);
@@ -144,6 +150,12 @@ void BM_EnergyError(benchmark::State& state) {
 }
 BENCHMARK(BM_EnergyError)->Arg(40)->Arg(20)->Arg(10)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
 
+/// Threads of the peer scenes: GRAINPACK_BENCH_THREADS, default 1 (the peers run on one core).
+unsigned peer_threads() {
+  const char* text = std::getenv("GRAINPACK_BENCH_THREADS");
+  return text == nullptr ? 1u : static_cast<unsigned>(std::strtoul(text, nullptr, 10));
+}
+
 void BM_PeerSceneS1(benchmark::State& state) {
   const char* path = std::getenv("GRAINPACK_PEER_S1");
   if (path == nullptr) {
@@ -157,7 +169,7 @@ void BM_PeerSceneS1(benchmark::State& state) {
   std::size_t count = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    grainpack::World<grainpack::Sphere> world(grainpack::WorldDef{.time_step = 8.9e-6}, {grain});
+    grainpack::World<grainpack::Sphere> world(grainpack::WorldDef{.time_step = 8.9e-6, .threads = peer_threads()}, {grain});
     world.add_walls(grainpack::box_walls(Vec3::Zero(), Vec3(side, side, height),
                                          {.upper = {false, false, true}}));
     std::FILE* in = std::fopen(path, "r");
@@ -198,7 +210,7 @@ void BM_PeerSceneS1(benchmark::State& state) {
       static_cast<double>(count * steps),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PeerSceneS1)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PeerSceneS1)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 void BM_PeerScenePolyhedraP1(benchmark::State& state) {
   const char* path = std::getenv("GRAINPACK_PEER_P1");
@@ -215,7 +227,7 @@ void BM_PeerScenePolyhedraP1(benchmark::State& state) {
   std::size_t count = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    grainpack::World<grainpack::ConvexPolyhedron> world(grainpack::WorldDef{.time_step = 8.9e-6},
+    grainpack::World<grainpack::ConvexPolyhedron> world(grainpack::WorldDef{.time_step = 8.9e-6, .threads = peer_threads()},
                                                         {grain});
     world.add_walls(grainpack::box_walls(Vec3::Zero(), Vec3(side, side, height),
                                          {.upper = {false, false, true}}));
@@ -262,6 +274,6 @@ void BM_PeerScenePolyhedraP1(benchmark::State& state) {
       static_cast<double>(count * steps),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PeerScenePolyhedraP1)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PeerScenePolyhedraP1)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     // Cement (3150 kg/m^3) with the soft DEM modulus; frictionless, so that the compaction
     // reaches the dense random state of the shapes rather than a frictional loose one.
     const Material cement{3150.0, 1e7, 0.3, 0.3, 0.0, 0.0};
-    World<ConvexPolyhedron> world(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, {cement});
+    World<ConvexPolyhedron> world(run.on_threads(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}), {cement});
     examples::ProgressBar bar;
     examples::History history;
     std::printf("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu\n", run.count, run.seed);

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     // Rock (2650 kg/m^3) with the soft DEM modulus, frictionless: the dense random state of
     // the shapes, not a frictional loose one.
     const Material rock{2650.0, 1e7, 0.3, 0.3, 0.0, 0.0};
-    World<ConvexPolyhedron> world(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, {rock});
+    World<ConvexPolyhedron> world(run.on_threads(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}), {rock});
     examples::ProgressBar bar;
     examples::History history;
     std::printf("pack_crushed_rock: %zu polyhedra (Table 2, revised), Fuller q = %g on %g-%g mm, seed %llu\n",

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
 
     // Quartz gravel (2650 kg/m^3) with the soft DEM modulus, frictionless.
     const Material quartz{2650.0, 1e7, 0.3, 0.3, 0.0, 0.0};
-    World<Ellipsoid> world(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, {quartz});
+    World<Ellipsoid> world(run.on_threads(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}), {quartz});
     examples::ProgressBar bar;
     examples::History history;
     std::printf("pack_gravel: %zu ellipsoids, elongation >= %g, flatness >= %g, Fuller q = 0.5 on 4-8 mm, seed %llu\n",

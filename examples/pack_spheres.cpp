@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     const Material grain{2650.0, 1e7, 0.3, 0.5, 0.5, 0.0};
     const double side = 8.0 * d * std::sqrt(static_cast<double>(run.count) / 1000.0);
     const Container bed_box{Vec3::Zero(), Vec3(side, side, side), {true, true, false}};
-    World<Sphere> poured(with_container(WorldDef{.time_step = 8.9e-6}, bed_box), {grain});
+    World<Sphere> poured(with_container(run.on_threads(WorldDef{.time_step = 8.9e-6}), bed_box), {grain});
     Rng rng(run.seed);
     DepositionOptions deposition;
     deposition.progress.interval_steps = 500;
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     const Container cube{Vec3::Zero(),
                          Vec3::Constant(std::cbrt(static_cast<double>(run.count) * std::numbers::pi / 6.0 * d * d * d / start)),
                          {true, true, true}};
-    World<Sphere> dense(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, cube), {frictionless});
+    World<Sphere> dense(with_container(run.on_threads(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}), cube), {frictionless});
     InsertionOptions insertion;
     insertion.progress.interval_steps = std::max<std::size_t>(1, run.count / 100);
     insertion.progress.callback = bar.stage("insertion");

@@ -177,6 +177,13 @@ struct RunOptions {
   bool large = false;
   std::size_t frames = 12;  ///< VTK frames per stage of the run (0: final state only)
   std::size_t large_count = 0;  ///< --count of the --large run
+  std::size_t threads = 0;      ///< WorldDef::threads (0: all hardware threads)
+
+  /// `def` stepping on --threads threads (the results are the same bits on any count).
+  grainpack::WorldDef on_threads(grainpack::WorldDef def) const {
+    def.threads = static_cast<unsigned>(std::min<std::size_t>(threads, 1u << 20));
+    return def;
+  }
 };
 
 inline void add_run_options(CommandLine& line, RunOptions& run, std::size_t large_count) {
@@ -186,6 +193,7 @@ inline void add_run_options(CommandLine& line, RunOptions& run, std::size_t larg
   line.option("--out", run.out, "output directory (created)");
   line.flag("--large", run.large, "the larger run: --count " + std::to_string(large_count) + " unless given");
   line.option("--frames", run.frames, "VTK frames per stage of the run");
+  line.option("--threads", run.threads, "threads to step on, 0 = all (the same results on any count)");
 }
 
 /// The options of the loose-then-compacted examples (insert_and_compact).

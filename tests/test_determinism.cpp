@@ -84,10 +84,11 @@ struct Packed {
 };
 
 /// 40 spheres and 20 polyhedra inserted at random into a walled box, then 1500 steps of
-/// concurrent compaction (strain 1e-3 per step, so the particles meet, press and slide).
-Packed packed_world(std::uint64_t seed) {
+/// concurrent compaction (strain 1e-3 per step, so the particles meet, press and slide), the
+/// World stepping on `threads` threads.
+Packed packed_world(std::uint64_t seed, unsigned threads = 1) {
   const Container box{Vec3::Zero(), Vec3(8e-3, 8e-3, 8e-3)};
-  PackingWorld world(with_container(WorldDef{}, box), {Material{2650.0, 5e7, 0.25, 0.4, 0.5, 0.02}});
+  PackingWorld world(with_container(WorldDef{.threads = threads}, box), {Material{2650.0, 5e7, 0.25, 0.4, 0.5, 0.02}});
   world.add_walls(container_walls(box));
   Rng rng(seed);
   const Grading grading = uniform_by_volume(0.8e-3, 1.2e-3);
@@ -112,6 +113,9 @@ TEST_CASE("Determinism: a seeded packing run gives the stored bits", "[determini
   // Same seed, same process: the same bits.
   const Packed second = packed_world(2024);
   CHECK(state_hash(second.world) == hash);
+
+  // Two threads: the same bits (the World's sums run in the serial order on any thread count).
+  CHECK(state_hash(packed_world(2024, 2).world) == hash);
 
   // Another seed: another structure (the hash sees the state, not only the seed).
   CHECK(state_hash(packed_world(2025).world) != hash);

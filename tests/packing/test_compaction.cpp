@@ -5,6 +5,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -26,10 +27,11 @@ const Material frictionless{2650.0, 1e7, 0.3, 0.3, 0.0, 0.0};
 struct SphereScene {
   Container box;
   World<Sphere> world;
-  explicit SphereScene(std::size_t count, unsigned seed = 42, double start = 0.3)
+  explicit SphereScene(std::size_t count, unsigned seed = 42, double start = 0.3, unsigned threads = 1)
       : box{Vec3::Zero(), Vec3::Constant(std::cbrt(count * std::numbers::pi / 6.0 * 1e-9 / start)),
             {true, true, true}},
-        world(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, box), {frictionless}) {
+        world(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1, .threads = threads}, box),
+              {frictionless}) {
     Rng rng(seed);
     insert_random(world, box, sample_particles(sphere_set(), uniform_by_volume(1e-3, 1e-3 * (1 + 1e-9)), count, rng),
                   rng);
@@ -93,6 +95,33 @@ TEST_CASE("Compaction: a target below jamming is reached exactly and relaxed", "
   CHECK(r.overlaps.max_relative < options.overlap_limit);
   // The periodic domain shrank with the container.
   CHECK(scene.world.def().domain.upper.x() - scene.world.def().domain.lower.x() == Approx(r.container.extent().x()));
+}
+
+TEST_CASE("Compaction: on 2 and 3 threads a compaction ends in the same bits as on one",
+          "[packing][compaction][threads]") {
+  CompactionOptions options;
+  options.target_packing_fraction = 0.55;
+  options.strain_per_step = 2e-4;
+  const auto run = [&](unsigned threads) {
+    SphereScene scene(600, 42, 0.3, threads);
+    const CompactionResult r = compact(scene.world, scene.box, options);
+    std::vector<double> state;
+    for (std::size_t id = 0; id < scene.world.size(); ++id) {
+      const Vec3 x = scene.world.pose(id).position, v = scene.world.velocity(id);
+      state.insert(state.end(), {x.x(), x.y(), x.z(), v.x(), v.y(), v.z()});
+    }
+    return std::pair(r, state);
+  };
+  const auto [serial, serial_state] = run(1);
+  REQUIRE(serial.status == CompactionStatus::reached_target);
+  for (const unsigned threads : {2u, 3u}) {
+    INFO(threads << " threads");
+    const auto [r, state] = run(threads);
+    CHECK(r.steps == serial.steps);
+    CHECK(r.packing_fraction == serial.packing_fraction);
+    CHECK(r.elastic_energy == serial.elastic_energy);
+    CHECK((state == serial_state));
+  }
 }
 
 TEST_CASE("Compaction: spheres in a walled box jam, the walls move in", "[packing][compaction]") {
