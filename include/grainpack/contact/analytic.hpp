@@ -28,6 +28,22 @@ inline Contact sphere_sphere(double radius_a, const Vec3& pa, double radius_b, c
   Contact contact;
   const Vec3 delta = pb - pa;
   const double reach = radius_a + radius_b;
+  const double distance2 = delta.squaredNorm();
+  // The common case (every pair of a DEM step): the rejection on the squared distance, then one
+  // square root and one division, exact to rounding while |delta|^2 is far from under- and
+  // overflow.
+  if (distance2 > 1e-200 && distance2 < 1e200) {
+    if (!(distance2 < reach * reach)) return contact;
+    const double distance = std::sqrt(distance2);
+    contact.status = ContactStatus::overlap;
+    contact.depth = reach - distance;
+    contact.normal = delta * (1.0 / distance);
+    contact.point = 0.5 * (pa + pb + (radius_a - radius_b) * contact.normal);
+    if (!contact.point.allFinite()) {  // pa + pb overflowed: coordinates beyond 1e308 / 2
+      contact.point = midpoint(pa + radius_a * contact.normal, pb - radius_b * contact.normal);
+    }
+    return contact;
+  }
   // Rescaled first: |delta|^2 is subnormal for offsets below 1e-154, and its square root then
   // too inexact to normalise the normal (seen: |n| = 1 + 1.5e-7 at an offset of 2e-159).
   const double scale = delta.cwiseAbs().maxCoeff();

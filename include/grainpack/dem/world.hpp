@@ -24,99 +24,20 @@
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/contact/plane.hpp"
 #include "grainpack/detail/validate.hpp"
+#include "grainpack/dem/world_def.hpp"
 #include "grainpack/executor.hpp"
+#include "grainpack/dem/contact_cache.hpp"
 #include "grainpack/dem/contact_laws.hpp"
+#include "grainpack/dem/forces.hpp"
+#include "grainpack/dem/integrator.hpp"
 #include "grainpack/dem/material.hpp"
+#include "grainpack/dem/particle_set.hpp"
 #include "grainpack/dem/rigid_body.hpp"
+#include "grainpack/dem/step_errors.hpp"
 #include "grainpack/dem/walls.hpp"
 #include "grainpack/shapes/concepts.hpp"
 
 namespace grainpack {
-
-/// The contact force law every contact of a World uses.
-enum class ContactLawKind {
-  hertz_mindlin,          ///< HertzMindlin from the two materials (E, nu, e, mu, mu_r)
-  linear_spring_dashpot,  ///< LinearSpringDashpot with WorldDef's stiffnesses and the materials' e, mu, mu_r
-};
-
-/// Configuration of a World, an aggregate with defaults: `WorldDef{.gravity = {0, 0, -9.81},
-/// .time_step = 1e-6}`. SI units.
-struct WorldDef {
-  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2
-  /// s; 0 picks 0.2 of the Rayleigh step (Hertz) or 1/50 of the linear contact duration, from the
-  /// particles present at the first step(); see World::critical_time_step().
-  double time_step = 0.0;
-  ContactLawKind contact_law = ContactLawKind::hertz_mindlin;
-  double linear_normal_stiffness = 1.0e4;          ///< N/m (linear law only)
-  double linear_tangential_stiffness_ratio = 2.0 / 7.0;  ///< k_t / k_n (linear law only)
-  bool allow_tension = true;  ///< false clips the normal force at 0 (see HertzMindlin)
-  /// Cundall's non-viscous local damping (Cundall 1987; Yade's NewtonIntegrator): each force and
-  /// torque component is reduced by damping |F_i| when it drives the motion. In [0, 1); 0 off.
-  /// For quasi-static packing only: it is not a physical dissipation, and it resists
-  /// rearrangement like a friction (frictionless jams stop lower with it; see the README).
-  double local_damping = 0.0;
-  /// Periodic axes and their period [lower, upper); non-periodic axes are unbounded (add walls).
-  /// Along a periodic axis the period must exceed 4 (1 + neighbor_skin) x the largest bounding
-  /// radius, so that a pair touches through one image only.
-  BroadphaseDomain domain{};
-  /// Verlet skin as a fraction of each particle's bounding radius: candidate pairs are rebuilt
-  /// only when a particle has moved more than half of it.
-  double neighbor_skin = 0.2;
-  /// Blow-up limits: overlap / (smaller volume-equivalent radius), and distance moved in one
-  /// step / bounding radius. Beyond either, step() throws std::runtime_error.
-  double max_overlap = 0.25;
-  double max_step_displacement = 0.5;
-  NarrowphaseSettings narrowphase{};
-  /// Threads step() uses: 1 runs everything on the caller, 0 all hardware threads. The state
-  /// is bit for bit the same on any count (each contact writes only its own record; each
-  /// particle sums its contacts in a fixed order).
-  unsigned threads = 1;
-  /// A host's own parallel-for (its thread pool), used instead of grainpack's ThreadPool when
-  /// set; `threads` then only sizes the chunks.
-  ParallelFor parallel_for{};
-};
-
-/// Particles of one shape type in structure-of-arrays form: hot state first (read every step),
-/// then cold properties. World frame; `orientation` is body -> world, body origin at the centroid.
-template <Shape S>
-struct ParticleSet {
-  std::vector<Vec3> position;                     ///< m
-  std::vector<Eigen::Quaterniond> orientation;    ///< body -> world
-  std::vector<Vec3> velocity;                     ///< m/s
-  std::vector<Vec3> angular_velocity;             ///< rad/s, derived from angular_momentum
-  std::vector<Vec3> angular_momentum;             ///< kg m^2/s, the integrated variable
-  std::vector<Vec3> force;                        ///< N, of the last force evaluation
-  std::vector<Vec3> torque;                       ///< N m, about the centroid
-
-  std::vector<S> shape;
-  std::vector<double> inverse_mass;               ///< 1/kg
-  std::vector<Vec3> inverse_moments;              ///< 1 / principal moments, 1/(kg m^2)
-  std::vector<Eigen::Quaterniond> principal_to_body;  ///< principal frame -> body frame
-  std::vector<double> bounding_radius;            ///< m
-  std::vector<double> contact_radius;             ///< volume-equivalent radius, m (Hertz R, rolling)
-  std::vector<std::uint32_t> material;
-  std::vector<std::size_t> id;                    ///< the id add() returned
-
-  std::size_t size() const { return position.size(); }
-};
-
-/// One contact of the last force evaluation.
-struct ContactRecord {
-  std::size_t first = 0;    ///< particle id (body A)
-  std::size_t second = 0;   ///< particle id (body B), or the wall index when `with_wall`
-  bool with_wall = false;
-  double overlap = 0.0;     ///< m
-  Vec3 point = Vec3::Zero();
-  Vec3 normal = Vec3::UnitX();  ///< from A to B
-  Vec3 force = Vec3::Zero();    ///< on B (the wall), N; A receives -force
-};
-
-/// Overlaps relative to particle size at one force evaluation (World::overlap_statistics).
-struct OverlapStatistics {
-  double max_relative = 0.0;   ///< largest overlap / smaller volume-equivalent radius
-  double mean_relative = 0.0;  ///< mean of the same over the contacts
-  std::size_t contacts = 0;    ///< touching pairs and particle-wall contacts
-};
 
 /// A DEM world of rigid convex particles of the shape types `Shapes...`, with walls, gravity and
 /// periodic axes; velocity Verlet with the symplectic rotation of rigid_body.hpp.
@@ -148,44 +69,7 @@ class World {
   /// A world with the given configuration and materials (id = position in the list).
   explicit World(WorldDef def = {}, std::vector<Material> materials = {Material{}})
       : def_(def), materials_(std::move(materials)) {
-    constexpr const char* where = "WorldDef";
-    detail::require_finite(where, "gravity.x", def_.gravity.x());
-    detail::require_finite(where, "gravity.y", def_.gravity.y());
-    detail::require_finite(where, "gravity.z", def_.gravity.z());
-    detail::require_non_negative(where, "time_step", def_.time_step);
-    detail::require_positive(where, "linear_normal_stiffness", def_.linear_normal_stiffness);
-    detail::require_non_negative(where, "linear_tangential_stiffness_ratio",
-                                 def_.linear_tangential_stiffness_ratio);
-    detail::require_in_range(where, "local_damping", def_.local_damping, 0.0, 0.999);
-    detail::require_positive(where, "neighbor_skin", def_.neighbor_skin);
-    detail::require_positive(where, "max_overlap", def_.max_overlap);
-    detail::require_positive(where, "max_step_displacement", def_.max_step_displacement);
-    const auto law = static_cast<unsigned>(def_.contact_law);
-    if (law > static_cast<unsigned>(ContactLawKind::linear_spring_dashpot)) {
-      detail::throw_invalid(where, "contact_law", static_cast<double>(law), "hertz_mindlin or linear_spring_dashpot");
-    }
-    const NarrowphaseSettings& np = def_.narrowphase;
-    if (static_cast<unsigned>(np.method) > static_cast<unsigned>(NarrowphaseMethod::mpr)) {
-      detail::throw_invalid(where, "narrowphase.method", static_cast<double>(np.method), "automatic, gjk_epa or mpr");
-    }
-    detail::require_positive(where, "narrowphase.epa_tolerance", np.epa_tolerance);
-    detail::require_positive(where, "narrowphase.mpr_tolerance", np.mpr_tolerance);
-    detail::require_positive(where, "narrowphase.dist_tolerance", np.dist_tolerance);
-    if (np.gjk_max_iterations == 0) detail::throw_invalid(where, "narrowphase.gjk_max_iterations", 0.0, ">= 1");
-    if (np.max_support_calls < 2) {
-      detail::throw_invalid(where, "narrowphase.max_support_calls", static_cast<double>(np.max_support_calls), ">= 2");
-    }
-    for (int a = 0; a < 3; ++a) {
-      if (def_.domain.periodic[a] && !(std::isfinite(def_.domain.lower[a]) && std::isfinite(def_.domain.upper[a]))) {
-        detail::throw_invalid(where, "periodic domain bound", def_.domain.periodic[a] ? def_.domain.lower[a] : 0.0,
-                              "finite lower and upper bounds on a periodic axis");
-      }
-      if (def_.domain.periodic[a] && !(def_.domain.upper[a] > def_.domain.lower[a])) {
-        detail::throw_invalid(where, "periodic domain length",
-                              def_.domain.upper[a] - def_.domain.lower[a], "> 0");
-      }
-    }
-    if (def_.threads > 4096) detail::throw_invalid(where, "threads", def_.threads, "0 (all hardware threads) to 4096");
+    validate(def_);
     if (materials_.empty()) detail::throw_invalid("World", "needs at least one material");
     for (const auto& m : materials_) validate(m);
     executor_ = Executor(def_.threads, def_.parallel_for);
@@ -235,32 +119,10 @@ class World {
     if (!velocity.allFinite() || !angular_velocity.allFinite()) {
       detail::throw_invalid(where, "velocity and angular_velocity must be finite");
     }
-    const double density = materials_[material].density;
-    const double volume = detail::require_positive(where, "shape volume", shape.volume());
-    const double bounding = detail::require_positive(where, "shape bounding_radius", shape.bounding_radius());
-    const PrincipalFrame frame = principal_frame(density * Mat3(shape.unit_density_inertia()));
-
     auto& set = std::get<type_index<T>>(sets_);
-    const Eigen::Quaterniond q = pose.orientation.normalized();
-    const Vec3 inverse_moments = frame.moments.cwiseInverse();
-    const Eigen::Quaterniond principal = q * frame.principal_to_body;
-    set.position.push_back(pose.position);
-    set.orientation.push_back(q);
-    set.velocity.push_back(velocity);
-    set.angular_velocity.push_back(angular_velocity);
-    set.angular_momentum.push_back(
-        angular_momentum_from_velocity(principal, angular_velocity, inverse_moments));
-    set.force.push_back(Vec3::Zero());
-    set.torque.push_back(Vec3::Zero());
-    set.shape.push_back(std::forward<S>(shape));
-    set.inverse_mass.push_back(1.0 / (density * volume));
-    set.inverse_moments.push_back(inverse_moments);
-    set.principal_to_body.push_back(frame.principal_to_body);
-    set.bounding_radius.push_back(bounding);
-    set.contact_radius.push_back(std::cbrt(3.0 * volume / (4.0 * std::numbers::pi)));
-    set.material.push_back(material);
+    append_particle(set, std::forward<S>(shape), pose, velocity, angular_velocity, material,
+                    materials_[material].density, where_.size());
     const std::size_t id = where_.size();
-    set.id.push_back(id);
     where_.push_back({static_cast<std::uint32_t>(type_index<T>),
                       static_cast<std::uint32_t>(set.size() - 1)});
     invalidate_layout();
@@ -454,11 +316,7 @@ class World {
   std::size_t neighbor_rebuilds() const { return neighbor_rebuilds_; }
   /// Number of candidate pairs (within the skin at the last rebuild) the narrowphase visits per
   /// force evaluation: a cost measure beside contact_count().
-  std::size_t candidate_pair_count() const {
-    std::size_t count = 0;
-    for (const auto& list : pairs_) count += list.size();
-    return count;
-  }
+  std::size_t candidate_pair_count() const { return cache_.pair_count(); }
 
   /// Overlaps of the last force evaluation relative to the particle size: overlap / the smaller
   /// volume-equivalent radius of the pair (the particle's own for a wall), as max_overlap.
@@ -473,8 +331,8 @@ class World {
     for_each_type_pair([&](auto ta, auto tb) {
       const auto& a = std::get<ta()>(sets_);
       const auto& b = std::get<tb()>(sets_);
-      const auto& list = pairs_[ta() * type_count + tb()];
-      const auto& outputs = pair_out_[ta() * type_count + tb()];
+      const auto& list = cache_.pairs[ta() * type_count + tb()];
+      const auto& outputs = cache_.outputs[ta() * type_count + tb()];
       for (std::size_t p = 0; p < list.size(); ++p) {
         const PairState& e = list[p];
         if (e.touching) add(outputs[p].overlap / std::min(a.contact_radius[e.a], b.contact_radius[e.b]));
@@ -482,7 +340,7 @@ class World {
     });
     for_each_type([&](auto type) {
       const auto& set = std::get<type()>(sets_);
-      const auto& states = wall_states_[type()];
+      const auto& states = cache_.walls[type()];
       for (std::size_t k = 0; k < states.size(); ++k) {
         if (states[k].touching) add(states[k].overlap / set.contact_radius[k / walls_.size()]);
       }
@@ -558,7 +416,7 @@ class World {
     visit_state(*this, archive);
     sums_valid_ = true;  // the loaded energy and count are those of the loaded contacts
     check_loaded_state(archive);
-    build_incidence();  // a function of the pair lists, as the rebuild makes it
+    cache_.build_incidence(particle_counts());  // a function of the pair lists, as the rebuild makes it
     tables_valid_ = false;  // pure functions of the materials, rebuilt at the next step
     pair_constants_valid_ = false;  // and of the pair lists
   }
@@ -570,8 +428,8 @@ class World {
     for_each_type_pair([&](auto ta, auto tb) {
       const auto& a = std::get<ta()>(sets_);
       const auto& b = std::get<tb()>(sets_);
-      const auto& list = pairs_[ta() * type_count + tb()];
-      const auto& outputs = pair_out_[ta() * type_count + tb()];
+      const auto& list = cache_.pairs[ta() * type_count + tb()];
+      const auto& outputs = cache_.outputs[ta() * type_count + tb()];
       for (std::size_t p = 0; p < list.size(); ++p) {
         const PairState& e = list[p];
         if (!e.touching) continue;
@@ -581,7 +439,7 @@ class World {
     });
     for_each_type([&](auto type) {
       const auto& set = std::get<type()>(sets_);
-      const auto& states = wall_states_[type()];
+      const auto& states = cache_.walls[type()];
       for (std::size_t k = 0; k < states.size(); ++k) {
         if (!states[k].touching) continue;
         const std::size_t i = k / walls_.size(), w = k % walls_.size();
@@ -611,18 +469,18 @@ class World {
                                   set.contact_radius.size(), set.material.size(), set.id.size()});
     });
     ar.sequence(self.where_, [&](auto& at) { ar(at.type), ar(at.index); });
-    for (std::size_t k = 0; k < self.pairs_.size(); ++k) {
-      auto& outputs = self.pair_out_[k];
+    for (std::size_t k = 0; k < self.cache_.pairs.size(); ++k) {
+      auto& outputs = self.cache_.outputs[k];
       std::size_t p = 0;
       if constexpr (!std::is_const_v<Self>) outputs.clear();
-      ar.sequence(self.pairs_[k], [&](auto& e) {
+      ar.sequence(self.cache_.pairs[k], [&](auto& e) {
         if constexpr (!std::is_const_v<Self>) outputs.emplace_back();
         auto& o = outputs[p++];
         ar(e.a), ar(e.b), ar(e.touching), ar(o.overlap), ar(e.history), ar(o.point), ar(o.normal),
             ar(o.force);
       });
     }
-    for (auto& list : self.wall_states_) {
+    for (auto& list : self.cache_.walls) {
       ar.sequence(list, [&](auto& e) {
         ar(e.touching), ar(e.overlap), ar(e.history), ar(e.point), ar(e.normal), ar(e.force);
       });
@@ -661,7 +519,7 @@ class World {
     }
     for (std::size_t ta = 0; ta < type_count; ++ta) {
       for (std::size_t tb = 0; tb < type_count; ++tb) {
-        const auto& list = pairs_[ta * type_count + tb];
+        const auto& list = cache_.pairs[ta * type_count + tb];
         if (ta > tb && !list.empty()) ar.fail("World state: a pair list below the type diagonal is not empty");
         for (std::size_t k = 0; k < list.size(); ++k) {
           if (list[k].a >= sizes[ta] || list[k].b >= sizes[tb]) ar.fail("World state: a pair index is out of range");
@@ -670,7 +528,7 @@ class World {
           }
         }
       }
-      if (wall_states_valid_ && wall_states_[ta].size() != sizes[ta] * walls_.size()) {
+      if (wall_states_valid_ && cache_.walls[ta].size() != sizes[ta] * walls_.size()) {
         ar.fail("World state: the wall contact table does not match the walls and particles");
       }
       if (!needs_rebuild_ && reference_[ta].size() != sizes[ta]) {
@@ -690,58 +548,11 @@ class World {
     }
   }
 
-  /// A candidate pair's hot record, read every step: ids, hint and the tangential spring.
-  struct PairState {
-    std::uint32_t a = 0, b = 0;  // local indices in the two types
-    bool touching = false;
-    PairHint hint{};  // narrowphase speed only, not in checkpoints
-    Vec3 history = Vec3::Zero();
-    // Not touching means a zero history (every path that clears `touching` zeroes it), so the
-    // many slots that were apart already (most candidates, most particle-wall slots) are only read.
-    void separate() {
-      if (touching) {
-        touching = false;
-        history.setZero();
-      }
-    }
-  };
-  /// A touching pair's outputs (parallel to pairs_), valid while `touching`: written by the
-  /// pair, then read by each of its two particles, which sum them in a fixed order.
-  struct PairOutput {
-    double overlap = 0.0;
-    Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();  // force on B
-    Vec3 torque_a = Vec3::Zero(), torque_b = Vec3::Zero();  // A receives -torque_a
-    double elastic_energy = 0.0;
-  };
-  /// Where particle i of a type meets a pair: its list, B's side or A's, and the index in it.
-  struct Incidence {
-    std::uint32_t list_and_side;  // list * 2 + (1 if the particle is B)
-    std::uint32_t index;
-  };
-  /// Per candidate pair, what the law needs that does not change while the pair exists (the
-  /// same expressions the law would evaluate per step). Scratch: rebuilt from the state.
-  struct PairConstants {
-    double effective_mass = 0.0;     // m* = 1 / (1/mA + 1/mB)
-    double effective_radius = 0.0;   // R* from the volume-equivalent radii
-    double effective_inertia = 0.0;  // I* from the smallest principal moments
-    detail::HertzPairTerms hertz{};
-    std::uint32_t law = 0;           // index into hertz_ / linear_
-  };
-  struct WallState {
-    bool touching = false;
-    double overlap = 0.0;
-    double elastic_energy = 0.0;
-    Vec3 history = Vec3::Zero();
-    Vec3 point = Vec3::Zero(), normal = Vec3::UnitX(), force = Vec3::Zero();
-    // Not touching means a zero history (every path that clears `touching` zeroes it), so the
-    // many slots that were apart already (most candidates, most particle-wall slots) are only read.
-    void separate() {
-      if (touching) {
-        touching = false;
-        history.setZero();
-      }
-    }
-  };
+  using PairState = detail::PairState;
+  using PairOutput = detail::PairOutput;
+  using PairConstants = detail::PairConstants;
+  using WallState = detail::WallState;
+  using Incidence = detail::Incidence;
   struct Location {
     std::uint32_t type, index;
   };
@@ -822,24 +633,7 @@ class World {
   }
 
   void build_tables() {
-    const std::size_t m = materials_.size();
-    hertz_.resize(m * m);
-    linear_.resize(m * m);
-    for (std::size_t i = 0; i < m; ++i) {
-      for (std::size_t j = 0; j < m; ++j) {
-        // A rigid wall against a rigid wall never happens; particles are finite.
-        if (std::isinf(materials_[i].youngs_modulus) && std::isinf(materials_[j].youngs_modulus)) continue;
-        const PairMaterial pair = combine(materials_[i], materials_[j]);
-        HertzMindlin h = HertzMindlin::from(pair);
-        h.allow_tension = def_.allow_tension;
-        hertz_[i * m + j] = h;
-        LinearSpringDashpot l = LinearSpringDashpot::from(
-            pair, def_.linear_normal_stiffness,
-            def_.linear_normal_stiffness * def_.linear_tangential_stiffness_ratio);
-        l.allow_tension = def_.allow_tension;
-        linear_[i * m + j] = l;
-      }
-    }
+    laws_.build(materials_, def_);
     tables_valid_ = true;
   }
 
@@ -858,8 +652,8 @@ class World {
       const bool same_walls = (wall_state_walls_ == walls_.size());
       for_each_type([&](auto type) {
         const std::size_t slots = std::get<type()>(sets_).size() * walls_.size();
-        if (same_walls) wall_states_[type()].resize(slots);
-        else wall_states_[type()].assign(slots, WallState{});
+        if (same_walls) cache_.walls[type()].resize(slots);
+        else cache_.walls[type()].assign(slots, WallState{});
       });
       wall_state_walls_ = walls_.size();
       wall_states_valid_ = true;
@@ -869,7 +663,7 @@ class World {
     if (!forces_valid_) {
       for_each_type([&](auto type) {
         auto& set = std::get<type()>(sets_);
-        update_angular_velocity(set);
+        detail::update_angular_velocity(set);
       });
       compute_forces(step_count_, false);
     }
@@ -881,15 +675,6 @@ class World {
   Vec3 nearest_image(const Vec3& from, const Vec3& to) const {
     return def_.domain.nearest_image(from, to);
   }
-  void wrap(Vec3& x) const {
-    for (int a = 0; a < 3; ++a) {
-      if (!def_.domain.periodic[a]) continue;
-      const double lo = def_.domain.lower[a];
-      const double period = def_.domain.upper[a] - lo;
-      x[a] -= period * std::floor((x[a] - lo) / period);
-    }
-  }
-
   // ---- neighbours -----------------------------------------------------------------------------
 
   void rebuild_neighbors() {
@@ -900,7 +685,7 @@ class World {
     for_each_type([&](auto type) {
       auto& set = std::get<type()>(sets_);
       for (std::size_t i = 0; i < set.size(); ++i) {
-        wrap(set.position[i]);
+        detail::wrap_periodic(def_.domain, set.position[i]);
         centres_.push_back(set.position[i]);
         radii_.push_back(set.bounding_radius[i] * inflate);
         flat_.push_back({static_cast<std::uint32_t>(type()), static_cast<std::uint32_t>(i)});
@@ -908,67 +693,23 @@ class World {
       reference_[type()].assign(set.position.begin(), set.position.end());
     });
     grid_.find_pairs(centres_, radii_, def_.domain, candidates_);
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      old_pairs_[k].swap(pairs_[k]);
-      old_pair_out_[k].swap(pair_out_[k]);
-      pairs_[k].clear();
-    }
+    located_.clear();
     for (const CandidatePair& c : candidates_) {
       const Location a = flat_[c.first], b = flat_[c.second];  // a.type <= b.type by layout
-      PairState e;
-      e.a = a.index;
-      e.b = b.index;
-      pairs_[a.type * type_count + b.type].push_back(e);
+      located_.push_back({a.type * static_cast<std::uint32_t>(type_count) + b.type, a.index, b.index});
     }
-    // Carry the contact history over: both lists are sorted by (a, b).
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      const auto& old = old_pairs_[k];
-      auto& now = pairs_[k];
-      pair_out_[k].assign(now.size(), PairOutput{});
-      std::size_t o = 0;
-      for (std::size_t p = 0; p < now.size(); ++p) {
-        PairState& e = now[p];
-        while (o < old.size() && (old[o].a < e.a || (old[o].a == e.a && old[o].b < e.b))) ++o;
-        if (o < old.size() && old[o].a == e.a && old[o].b == e.b) {
-          e = old[o];
-          pair_out_[k][p] = old_pair_out_[k][o];
-        }
-      }
-    }
-    build_incidence();
+    cache_.replace_pairs(located_);
+    cache_.build_incidence(particle_counts());
     needs_rebuild_ = false;
     contraction_since_rebuild_ = 1.0;
     ++neighbor_rebuilds_;
     refresh_pair_constants();
   }
 
-  /// For each particle, its candidate pairs in the order of the pair lists (list by list, then
-  /// by index): the order in which it sums its contact forces, the same on any thread count.
-  void build_incidence() {
-    for_each_type([&](auto type) {
-      auto& offsets = incidence_offsets_[type()];
-      offsets.assign(std::get<type()>(sets_).size() + 1, 0);
-    });
-    const auto for_each_end = [&](auto&& f) {
-      for (std::size_t k = 0; k < pairs_.size(); ++k) {
-        const std::size_t ta = k / type_count, tb = k % type_count;
-        const auto& list = pairs_[k];
-        for (std::size_t p = 0; p < list.size(); ++p) {
-          f(ta, list[p].a, Incidence{static_cast<std::uint32_t>(2 * k), static_cast<std::uint32_t>(p)});
-          f(tb, list[p].b, Incidence{static_cast<std::uint32_t>(2 * k + 1), static_cast<std::uint32_t>(p)});
-        }
-      }
-    };
-    for_each_end([&](std::size_t t, std::uint32_t i, Incidence) { ++incidence_offsets_[t][i + 1]; });
-    for (std::size_t t = 0; t < type_count; ++t) {
-      auto& offsets = incidence_offsets_[t];
-      for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
-      incidence_[t].resize(offsets.back());
-      incidence_cursor_[t].assign(offsets.begin(), offsets.end() - 1);
-    }
-    for_each_end([&](std::size_t t, std::uint32_t i, Incidence at) {
-      incidence_[t][incidence_cursor_[t][i]++] = at;
-    });
+  std::array<std::size_t, type_count> particle_counts() const {
+    std::array<std::size_t, type_count> counts{};
+    for_each_type([&](auto type) { counts[type()] = std::get<type()>(sets_).size(); });
+    return counts;
   }
 
   void refresh_pair_constants() {
@@ -976,116 +717,28 @@ class World {
     for_each_type_pair([&](auto ta, auto tb) {
       const auto& a = std::get<ta()>(sets_);
       const auto& b = std::get<tb()>(sets_);
-      const auto& list = pairs_[ta() * type_count + tb()];
-      auto& constants = pair_constants_[ta() * type_count + tb()];
+      const auto& list = cache_.pairs[ta() * type_count + tb()];
+      auto& constants = cache_.constants[ta() * type_count + tb()];
       constants.resize(list.size());
-      const std::size_t materials = materials_.size();
-      for (std::size_t k = 0; k < list.size(); ++k) {
-        const std::size_t i = list[k].a, j = list[k].b;
-        PairConstants& c = constants[k];
-        const double ra = a.contact_radius[i], rb = b.contact_radius[j];
-        c.effective_mass = 1.0 / (a.inverse_mass[i] + b.inverse_mass[j]);
-        c.effective_radius = ra * rb / (ra + rb);
-        c.effective_inertia = 1.0 / (a.inverse_moments[i].maxCoeff() + b.inverse_moments[j].maxCoeff());
-        c.law = static_cast<std::uint32_t>(a.material[i] * materials + b.material[j]);
-        c.hertz = detail::hertz_pair_terms(hertz_[c.law], c.effective_mass, std::sqrt(c.effective_radius));
-      }
+      for (std::size_t k = 0; k < list.size(); ++k) constants[k] = laws_.pair_constants(a, list[k].a, b, list[k].b);
     });
     pair_constants_valid_ = true;
   }
 
   // ---- integration ----------------------------------------------------------------------------
 
-  template <class Set>
-  void update_angular_velocity(Set& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      set.angular_velocity[i] = angular_velocity_from_momentum(
-          set.orientation[i] * set.principal_to_body[i], set.angular_momentum[i], set.inverse_moments[i]);
-    }
-  }
-
   /// First half kick, drift, and the check whether the candidate pairs are still valid.
   template <class Set>
   void kick_and_drift(Set& set, double h, double dt) {
     std::atomic<bool> moved_far{false};
     executor_.for_range(set.size(), body_grain, [&](std::size_t begin, std::size_t end) {
-      if (drift_range(set, begin, end, h, dt)) moved_far.store(true, std::memory_order_relaxed);
+      if (detail::kick_and_drift(set, begin, end, h, dt, 0.5 * def_.neighbor_skin, def_.domain,
+                                 reference_[type_of<Set>()])) {
+        moved_far.store(true, std::memory_order_relaxed);
+      }
     });
     if (moved_far.load(std::memory_order_relaxed)) needs_rebuild_ = true;
   }
-  /// The particles [begin, end); true if one moved more than half the skin since the rebuild.
-  template <class Set>
-  [[gnu::flatten]] bool drift_range(Set& set, std::size_t begin, std::size_t end, double h, double dt) const {
-    const double skin = 0.5 * def_.neighbor_skin;
-    const bool periodic = any_periodic();
-    const auto& reference = reference_[type_of<Set>()];
-    bool moved_far = false;
-    for (std::size_t i = begin; i < end; ++i) {
-      set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
-      set.angular_momentum[i] += set.torque[i] * h;
-      set.position[i] += set.velocity[i] * dt;
-      if (is_isotropic(set.inverse_moments[i])) {  // any frame is principal: skip the change
-        detail::rotate_isotropic(set.orientation[i], set.angular_momentum[i], set.inverse_moments[i][0], dt);
-        set.angular_velocity[i] = set.angular_momentum[i] * set.inverse_moments[i][0];
-      } else {
-        const Eigen::Quaterniond to_body = set.principal_to_body[i];
-        Eigen::Quaterniond principal = set.orientation[i] * to_body;
-        rotate_free(principal, set.angular_momentum[i], set.inverse_moments[i], dt);
-        set.orientation[i] = principal * to_body.conjugate();
-        detail::renormalize(set.orientation[i]);
-        set.angular_velocity[i] =
-            angular_velocity_from_momentum(principal, set.angular_momentum[i], set.inverse_moments[i]);
-      }
-      Vec3 moved;
-      if (periodic) {
-        wrap(set.position[i]);
-        moved = nearest_image(reference[i], set.position[i]) - reference[i];
-      } else {
-        moved = set.position[i] - reference[i];
-      }
-      // The negated test also catches NaN: a non-finite particle forces a rebuild, and the
-      // blow-up check of this step reports it.
-      if (!(moved.squaredNorm() < skin * skin * set.bounding_radius[i] * set.bounding_radius[i])) {
-        moved_far = true;
-      }
-    }
-    return moved_far;
-  }
-
-  /// The second half kick of particle i, and the blow-up checks of its new state.
-  template <class Set>
-  [[gnu::always_inline]] void final_kick(Set& set, std::size_t i, double h, double dt, std::size_t this_step) const {
-    set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
-    set.angular_momentum[i] += set.torque[i] * h;
-    set.angular_velocity[i] =
-        is_isotropic(set.inverse_moments[i])
-            ? Vec3(set.angular_momentum[i] * set.inverse_moments[i][0])
-            : angular_velocity_from_momentum(set.orientation[i] * set.principal_to_body[i],
-                                             set.angular_momentum[i], set.inverse_moments[i]);
-    const double reach = def_.max_step_displacement * set.bounding_radius[i];
-    const bool finite = set.position[i].allFinite() && set.velocity[i].allFinite() &&
-                        set.angular_momentum[i].allFinite() && set.orientation[i].coeffs().allFinite();
-    if (!finite) blow_up(this_step, set.id[i], "has a non-finite position, orientation or velocity");
-    // Squared, so that the square root is taken only for the message.
-    if (!(set.velocity[i].squaredNorm() * (dt * dt) <= reach * reach)) {
-      run_away(this_step, set.id[i], set.velocity[i].norm(), dt, set.bounding_radius[i]);
-    }
-  }
-
-  [[noreturn, gnu::noinline, gnu::cold]] void run_away(std::size_t this_step, std::size_t id,
-                                                       double speed, double dt, double bounding) const {
-    blow_up(this_step, id,
-            "runs away at " + detail::to_text(speed) + " m/s, " + detail::to_text(speed * dt / bounding) +
-                " of its bounding radius per step (limit " +
-                detail::to_text(def_.max_step_displacement) + ")");
-  }
-
-  [[noreturn, gnu::noinline, gnu::cold]] void blow_up(std::size_t this_step, std::size_t id,
-                                                      const std::string& what) const {
-    throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
-                             ": particle " + std::to_string(id) + " " + what);
-  }
-
   template <class Set>
   static constexpr std::size_t type_of() {
     std::size_t index = 0, i = 0;
@@ -1100,27 +753,6 @@ class World {
   static constexpr std::size_t pair_grain = 256;
   static constexpr std::size_t body_grain = 256;
 
-  ContactForce law_force(const ContactKinematics& k, std::uint32_t ma, std::uint32_t mb,
-                         const Vec3& history) const {
-    const std::size_t index = ma * materials_.size() + mb;
-    if (def_.contact_law == ContactLawKind::hertz_mindlin) {
-      const HertzMindlin& law = hertz_[index];
-      return detail::hertz_mindlin_force(
-          k, law, detail::hertz_pair_terms(law, k.effective_mass, std::sqrt(k.effective_radius)),
-          history, time_step_);
-    }
-    return contact_force(k, linear_[index], history, time_step_);
-  }
-
-  /// The law for a candidate pair from its cached constants; k.effective_* as in the constants.
-  ContactForce pair_law_force(const ContactKinematics& k, const PairConstants& constants,
-                              const Vec3& history) const {
-    if (def_.contact_law == ContactLawKind::hertz_mindlin) {
-      return detail::hertz_mindlin_force(k, hertz_[constants.law], constants.hertz, history, time_step_);
-    }
-    return contact_force(k, linear_[constants.law], history, time_step_);
-  }
-
   /// One force evaluation, in two passes that each run on every thread: (1) every candidate
   /// pair computes its contact into its own record; (2) every particle sums gravity, its pairs
   /// (in incidence order) and its walls, applies the local damping and, with `kick`, takes the
@@ -1132,13 +764,14 @@ class World {
     sums_valid_ = false;
     detail::FirstFailure failure;
     std::atomic<std::size_t> failures{0};
-    for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(this_step, failure, failures); });
+    const detail::StepContext context{def_, laws_, time_step_, this_step, any_periodic()};
+    for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(context, failure, failures); });
     narrowphase_failures_ += failures.load(std::memory_order_relaxed);
     failure.rethrow();
     std::size_t first = 0;
     const std::size_t total = size();
     for_each_type([&](auto type) {
-      body_forces<type()>(this_step, first, total, kick, failure);
+      body_forces<type()>(context, first, total, kick, failure);
       first += std::get<type()>(sets_).size();
     });
     failure.rethrow();
@@ -1146,7 +779,7 @@ class World {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       Vec3 sum = Vec3::Zero();
       for_each_type([&](auto type) {
-        const auto& states = wall_states_[type()];
+        const auto& states = cache_.walls[type()];
         for (std::size_t k = w; k < states.size(); k += walls_.size()) {
           if (states[k].touching) sum += states[k].force;
         }
@@ -1159,68 +792,24 @@ class World {
   /// elastic_energy_ and contact_count_ from the records, in the order of the serial loop.
   void refresh_sums() const {
     if (sums_valid_) return;
-    double energy = 0.0;
-    std::size_t touching = 0;
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      const auto& list = pairs_[k];
-      for (std::size_t p = 0; p < list.size(); ++p) {
-        if (!list[p].touching) continue;
-        energy += pair_out_[k][p].elastic_energy;
-        ++touching;
-      }
-    }
-    for (const auto& states : wall_states_) {
-      for (const WallState& state : states) {
-        if (!state.touching) continue;
-        energy += state.elastic_energy;
-        ++touching;
-      }
-    }
-    elastic_energy_ = energy;
-    contact_count_ = touching;
+    cache_.sums(elastic_energy_, contact_count_);
     sums_valid_ = true;
   }
-
-  static double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
   bool any_periodic() const {
     return def_.domain.periodic[0] || def_.domain.periodic[1] || def_.domain.periodic[2];
   }
 
-  [[noreturn, gnu::noinline, gnu::cold]] void pair_overlap_blow_up(std::size_t this_step, std::size_t id_a,
-                                                                   std::size_t id_b, double relative) const {
-    throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
-                             ": particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
-                             " overlap by " + detail::to_text(relative) +
-                             " of the smaller equivalent radius (limit " +
-                             detail::to_text(def_.max_overlap) + ")");
-  }
-  [[noreturn, gnu::noinline, gnu::cold]] void unresolved_contact(std::size_t this_step, std::size_t id_a,
-                                                                 std::size_t id_b) const {
-    throw std::runtime_error(
-        "World::step: the contact of particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
-        " at step " + std::to_string(this_step) +
-        " could not be resolved in either argument order (the general GJK/EPA path did not converge); "
-        "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls or a "
-        "smaller time step");
-  }
-  [[noreturn, gnu::noinline, gnu::cold]] void wall_overlap_blow_up(std::size_t this_step, std::size_t id,
-                                                                   std::size_t wall, double relative) const {
-    throw std::runtime_error("World::step: blow-up at step " + std::to_string(this_step) +
-                             ": particle " + std::to_string(id) + " overlaps wall " +
-                             std::to_string(wall) + " by " + detail::to_text(relative) +
-                             " of its equivalent radius (limit " + detail::to_text(def_.max_overlap) + ")");
-  }
-
   /// The contacts of the pairs of types TA <= TB, on every thread.
   template <std::size_t TA, std::size_t TB>
-  void pair_forces(std::size_t this_step, detail::FirstFailure& failure, std::atomic<std::size_t>& failures) {
+  void pair_forces(const detail::StepContext& context, detail::FirstFailure& failure,
+                   std::atomic<std::size_t>& failures) {
     constexpr std::size_t list = TA * type_count + TB;
-    executor_.for_range(pairs_[list].size(), pair_grain, [&](std::size_t begin, std::size_t end) {
+    executor_.for_range(cache_.pairs[list].size(), pair_grain, [&](std::size_t begin, std::size_t end) {
       std::size_t unconverged = 0;
       for (std::size_t p = begin; p < end; ++p) {
         try {
-          pair_contact<TA, TB>(this_step, p, unconverged);
+          pair_contact<TA, TB>(context, p, unconverged);
         } catch (...) {
           failure.record((list << 32) + p);
           break;  // the rest of the chunk comes later in the serial order
@@ -1230,97 +819,18 @@ class World {
     });
   }
 
-  /// Pair p of the list (TA, TB): its contact and force into pairs_ and pair_out_ only.
+  /// Pair p of the list (TA, TB): its contact and force into its own records only.
   template <std::size_t TA, std::size_t TB>
-  [[gnu::flatten]] void pair_contact(std::size_t this_step, std::size_t p, std::size_t& unconverged) {
-    using SA = std::tuple_element_t<TA, std::tuple<Shapes...>>;
-    using SB = std::tuple_element_t<TB, std::tuple<Shapes...>>;
+  void pair_contact(const detail::StepContext& context, std::size_t p, std::size_t& unconverged) {
     constexpr std::size_t list = TA * type_count + TB;
-    const auto& a = std::get<TA>(sets_);
-    const auto& b = std::get<TB>(sets_);
-    PairState& e = pairs_[list][p];
-    const std::size_t i = e.a, j = e.b;
-    const Vec3& xa = a.position[i];
-    Contact c;
-    Vec3 xb;
-    if constexpr (detail::is_sphere_v<SA> && detail::is_sphere_v<SB>) {
-      // detail::sphere_sphere inlined: squared-distance rejection, no periodic image when no
-      // axis is periodic, and no rescaling where |delta|^2 is a normal number (the rescaling
-      // guards against subnormal squares): one square root and one division.
-      xb = any_periodic() ? nearest_image(xa, b.position[j]) : b.position[j];
-      const double ra = a.shape[i].radius(), rb = b.shape[j].radius();
-      const double reach = ra + rb;
-      const Vec3 delta = xb - xa;
-      const double distance2 = delta.squaredNorm();
-      if (!(distance2 < reach * reach)) {
-        e.separate();
-        return;
-      }
-      if (distance2 > 1e-200) {
-        const double distance = std::sqrt(distance2);
-        c.status = ContactStatus::overlap;
-        c.depth = reach - distance;
-        c.normal = delta * (1.0 / distance);
-        c.point = 0.5 * (xa + xb + (ra - rb) * c.normal);
-      } else {
-        c = detail::sphere_sphere(ra, xa, rb, xb);
-      }
-    } else {
-      xb = nearest_image(xa, b.position[j]);
-      const double reach = a.bounding_radius[i] + b.bounding_radius[j];
-      if (!((xb - xa).squaredNorm() < reach * reach)) {  // cheap exact rejection
-        e.separate();
-        return;
-      }
-      c = collide(a.shape[i], Pose{xa, a.orientation[i]}, b.shape[j], Pose{xb, b.orientation[j]},
-                  def_.narrowphase, &e.hint);
-      if (c.status == ContactStatus::failed) {
-        // A failed answer's depth is only an estimate (libccd's bound can be a whole grain):
-        // never applied. The other argument order walks a different simplex.
-        ++unconverged;
-        c = detail::swapped(collide(b.shape[j], Pose{xb, b.orientation[j]}, a.shape[i],
-                                    Pose{xa, a.orientation[i]}, def_.narrowphase));
-        if (c.status == ContactStatus::failed) unresolved_contact(this_step, a.id[i], b.id[j]);
-      }
-    }
-    if (c.status == ContactStatus::separated || !(c.depth > 0.0)) {
-      e.separate();
-      return;
-    }
-    const double ra = a.contact_radius[i], rb = b.contact_radius[j];
-    if (!(c.depth <= def_.max_overlap * std::min(ra, rb))) {
-      pair_overlap_blow_up(this_step, a.id[i], b.id[j], c.depth / std::min(ra, rb));
-    }
-    const PairConstants& constants = pair_constants_[list][p];
-    const Vec3 arm_a = c.point - xa, arm_b = c.point - xb;
-    const Vec3& wa = a.angular_velocity[i];
-    const Vec3& wb = b.angular_velocity[j];
-    ContactKinematics k;
-    k.overlap = c.depth;
-    k.normal = c.normal;
-    k.relative_velocity = b.velocity[j] + wb.cross(arm_b) - a.velocity[i] - wa.cross(arm_a);
-    k.relative_angular_velocity = wb - wa;
-    k.effective_mass = constants.effective_mass;
-    k.effective_radius = constants.effective_radius;
-    k.effective_inertia = constants.effective_inertia;
-    k.velocity_lag = 0.5 * time_step_;  // velocities are at the half step
-    const ContactForce f = pair_law_force(k, constants, e.history);
-    e.history = f.tangential_displacement;
-    e.touching = true;
-    PairOutput& o = pair_out_[list][p];
-    o.overlap = c.depth;
-    o.point = c.point;
-    o.normal = c.normal;
-    o.force = f.force;
-    o.torque_a = arm_a.cross(f.force) + f.rolling_torque;
-    o.torque_b = arm_b.cross(f.force) + f.rolling_torque;
-    o.elastic_energy = f.elastic_energy;
+    detail::pair_contact(context, std::get<TA>(sets_), std::get<TB>(sets_), cache_.pairs[list][p],
+                         cache_.outputs[list][p], cache_.constants[list][p], unconverged);
   }
 
   /// The particles of type T, on every thread: gravity, pair forces, walls, damping, and the
   /// final half kick with `kick`. `first` is the type's first position in the serial order.
   template <std::size_t T>
-  void body_forces(std::size_t this_step, std::size_t first, std::size_t total, bool kick,
+  void body_forces(const detail::StepContext& context, std::size_t first, std::size_t total, bool kick,
                    detail::FirstFailure& failure) {
     auto& set = std::get<T>(sets_);
     const double h = 0.5 * time_step_, dt = time_step_;
@@ -1328,83 +838,14 @@ class World {
       for (std::size_t i = begin; i < end; ++i) {
         std::size_t key = first + i;  // wall contacts before every kick, as in the serial loop
         try {
-          body_force<T>(this_step, i);
+          detail::body_force(context, set, i, T, cache_, walls_);
           key += total;
-          if (kick) final_kick(set, i, h, dt, this_step);
+          if (kick) detail::final_kick(set, i, h, dt, def_.max_step_displacement, context.step);
         } catch (...) {
           failure.record(key);  // go on: a later particle's wall error comes before this kick's
         }
       }
     });
-  }
-
-  /// Particle i of type T: its force and torque from gravity, its pairs' records, its walls and
-  /// the local damping.
-  template <std::size_t T>
-  [[gnu::flatten]] void body_force(std::size_t this_step, std::size_t i) {
-    auto& set = std::get<T>(sets_);
-    Vec3 force = def_.gravity / set.inverse_mass[i];
-    Vec3 torque = Vec3::Zero();
-    const auto& offsets = incidence_offsets_[T];
-    const Incidence* at = incidence_[T].data();
-    for (std::uint32_t n = offsets[i], end = offsets[i + 1]; n < end; ++n) {
-      const std::uint32_t list = at[n].list_and_side >> 1;
-      if (!pairs_[list][at[n].index].touching) continue;
-      const PairOutput& o = pair_out_[list][at[n].index];
-      if (at[n].list_and_side & 1u) {
-        force += o.force;
-        torque += o.torque_b;
-      } else {
-        force -= o.force;
-        torque -= o.torque_a;
-      }
-    }
-    const std::size_t walls = walls_.size();
-    WallState* states = wall_states_[T].data() + i * walls;
-    for (std::size_t w = 0; w < walls; ++w) {
-      WallState& state = states[w];
-      const Wall& wall = walls_[w];
-      if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
-        state.separate();
-        continue;
-      }
-      const Contact c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
-      if (c.status != ContactStatus::overlap || !(c.depth > 0.0)) {
-        state.separate();
-        continue;
-      }
-      const double r = set.contact_radius[i];
-      if (!(c.depth <= def_.max_overlap * r)) wall_overlap_blow_up(this_step, set.id[i], w, c.depth / r);
-      const Vec3 arm = c.point - set.position[i];
-      ContactKinematics k;
-      k.overlap = c.depth;
-      k.normal = c.normal;  // from the particle (A) into the wall (B)
-      k.relative_velocity = wall.velocity - set.velocity[i] - set.angular_velocity[i].cross(arm);
-      k.relative_angular_velocity = -set.angular_velocity[i];
-      k.effective_mass = 1.0 / set.inverse_mass[i];
-      k.effective_radius = r;  // flat wall: 1/R* = 1/R + 0
-      k.effective_inertia = 1.0 / set.inverse_moments[i].maxCoeff();
-      k.velocity_lag = 0.5 * time_step_;
-      const ContactForce f = law_force(k, set.material[i], wall.material, state.history);
-      state.history = f.tangential_displacement;
-      state.touching = true;
-      state.overlap = c.depth;
-      state.point = c.point;
-      state.normal = c.normal;
-      state.force = f.force;
-      state.elastic_energy = f.elastic_energy;
-      force -= f.force;
-      torque -= arm.cross(f.force) + f.rolling_torque;
-    }
-    if (def_.local_damping > 0.0) {
-      const double lambda = def_.local_damping;
-      for (int c = 0; c < 3; ++c) {
-        force[c] -= lambda * std::abs(force[c]) * sign(set.velocity[i][c]);
-        torque[c] -= lambda * std::abs(torque[c]) * sign(set.angular_velocity[i][c]);
-      }
-    }
-    set.force[i] = force;
-    set.torque[i] = torque;
   }
 
   WorldDef def_;
@@ -1415,16 +856,8 @@ class World {
   std::vector<Location> where_;  // by id
 
   // Contact state.
-  std::array<std::vector<PairState>, type_count * type_count> pairs_;
-  std::array<std::vector<PairState>, type_count * type_count> old_pairs_;
-  std::array<std::vector<PairOutput>, type_count * type_count> pair_out_;  // parallel to pairs_
-  std::array<std::vector<PairOutput>, type_count * type_count> old_pair_out_;
-  std::array<std::vector<std::uint32_t>, type_count> incidence_offsets_;  // per particle, into incidence_
-  std::array<std::vector<Incidence>, type_count> incidence_;
-  std::array<std::vector<std::uint32_t>, type_count> incidence_cursor_;  // scratch of build_incidence
-  std::array<std::vector<PairConstants>, type_count * type_count> pair_constants_;  // parallel to pairs_
+  detail::ContactCache<type_count> cache_;
   bool pair_constants_valid_ = false;
-  std::array<std::vector<WallState>, type_count> wall_states_;
   std::size_t wall_state_walls_ = 0;
   std::array<std::vector<Vec3>, type_count> reference_;  // positions at the last rebuild
   HierarchicalGrid grid_;
@@ -1432,8 +865,11 @@ class World {
   std::vector<double> radii_;
   std::vector<Location> flat_;
   std::vector<CandidatePair> candidates_;
-  std::vector<HertzMindlin> hertz_;
-  std::vector<LinearSpringDashpot> linear_;
+  struct LocatedPair {
+    std::uint32_t list, a, b;
+  };
+  std::vector<LocatedPair> located_;
+  detail::LawTable laws_;
 
   double time_step_ = 0.0;
   double time_ = 0.0;
