@@ -19,10 +19,6 @@ namespace grainpack {
 
 namespace detail {
 
-/// True for grainpack's Sphere (a host sphere type goes through the general paths).
-template <class S>
-inline constexpr bool is_sphere_v = std::is_same_v<std::remove_cvref_t<S>, Sphere>;
-
 /// Sphere-sphere, exact. Coincident centres get the normal +x (any direction is a minimum).
 inline Contact sphere_sphere(double radius_a, const Vec3& pa, double radius_b, const Vec3& pb) {
   Contact contact;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <numbers>
+#include <type_traits>
 
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
@@ -36,5 +37,14 @@ class Sphere {
 };
 
 static_assert(Shape<Sphere>);
+
+namespace detail {
+
+/// True for grainpack's Sphere, which has exact fast paths in contact/ and dem/ (a host sphere
+/// type goes through the general paths).
+template <class S>
+inline constexpr bool is_sphere_v = std::is_same_v<std::remove_cvref_t<S>, Sphere>;
+
+}  // namespace detail
 
 }  // namespace grainpack
