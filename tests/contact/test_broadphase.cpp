@@ -8,7 +8,7 @@
 #include "grainpack/contact/broadphase.hpp"
 #include "grainpack/random.hpp"
 
-using grainpack::BroadphaseDomain;
+using grainpack::PeriodicDomain;
 using grainpack::CandidatePair;
 using grainpack::HierarchicalGrid;
 using grainpack::Vec3;
@@ -54,7 +54,7 @@ Cloud graded_cloud(grainpack::Rng& rng, std::size_t count, double ratio, double 
   return cloud;
 }
 
-std::vector<CandidatePair> brute_force(const Cloud& c, const BroadphaseDomain& d) {
+std::vector<CandidatePair> brute_force(const Cloud& c, const PeriodicDomain& d) {
   std::vector<CandidatePair> pairs;
   for (std::uint32_t i = 0; i < c.centres.size(); ++i) {
     for (std::uint32_t j = i + 1; j < c.centres.size(); ++j) {
@@ -83,7 +83,7 @@ TEST_CASE("Broadphase: pairs equal brute force for a 1:20 polydisperse cloud", "
     for (const double ratio : {1.0, 20.0, 40.0}) {
       const double side = 1.0;
       Cloud cloud = random_cloud(rng, 3000, ratio, side);
-      BroadphaseDomain domain{Vec3::Zero(), Vec3::Constant(side), periodic};
+      PeriodicDomain domain{Vec3::Zero(), Vec3::Constant(side), periodic};
       // Shift some centres by whole periods: a periodic broadphase must not care.
       for (std::size_t i = 0; i < cloud.centres.size(); i += 7) {
         for (int a = 0; a < 3; ++a) {
@@ -102,7 +102,7 @@ TEST_CASE("Broadphase: pairs equal brute force for a 1:20 polydisperse cloud", "
 TEST_CASE("Broadphase: periods of fewer than three cells do not duplicate pairs", "[contact][broadphase]") {
   grainpack::Rng rng(5);
   Cloud cloud = random_cloud(rng, 200, 10.0, 0.45);  // r up to 0.1, period 0.45: 2 cells at the top
-  const BroadphaseDomain domain{Vec3::Zero(), Vec3::Constant(0.45), {true, true, true}};
+  const PeriodicDomain domain{Vec3::Zero(), Vec3::Constant(0.45), {true, true, true}};
   HierarchicalGrid grid;
   std::vector<CandidatePair> pairs;
   grid.find_pairs(cloud.centres, cloud.radii, domain, pairs);
@@ -119,7 +119,7 @@ TEST_CASE("Broadphase: work per sphere stays bounded as the size ratio grows", "
   for (const double ratio : {1.0, 10.0, 50.0}) {
     const std::size_t count = 20000;
     Cloud cloud = graded_cloud(rng, count, ratio, 0.3);
-    grid.find_pairs(cloud.centres, cloud.radii, BroadphaseDomain{}, pairs);
+    grid.find_pairs(cloud.centres, cloud.radii, PeriodicDomain{}, pairs);
     per_sphere.push_back(static_cast<double>(grid.distance_tests()) / count);
   }
   // Six levels at 1:50 against one at 1:1: at most a few times the monodisperse work.
@@ -127,9 +127,9 @@ TEST_CASE("Broadphase: work per sphere stays bounded as the size ratio grows", "
   // Linear in N: doubling N at fixed density doubles the work (within sampling noise).
   Cloud small = graded_cloud(rng, 20000, 20.0, 0.3);
   Cloud large = graded_cloud(rng, 40000, 20.0, 0.3);
-  grid.find_pairs(small.centres, small.radii, BroadphaseDomain{}, pairs);
+  grid.find_pairs(small.centres, small.radii, PeriodicDomain{}, pairs);
   const double tests_small = static_cast<double>(grid.distance_tests());
-  grid.find_pairs(large.centres, large.radii, BroadphaseDomain{}, pairs);
+  grid.find_pairs(large.centres, large.radii, PeriodicDomain{}, pairs);
   CHECK(grid.distance_tests() / tests_small == Approx(2.0).epsilon(0.15));
 }
 
@@ -137,13 +137,13 @@ TEST_CASE("Broadphase: bad input is rejected with the offending value", "[contac
   HierarchicalGrid grid;
   std::vector<CandidatePair> pairs;
   std::vector<Vec3> centres{Vec3::Zero(), Vec3::Ones()};
-  CHECK_THROWS_WITH(grid.find_pairs(centres, std::vector<double>{1.0, -1.0}, BroadphaseDomain{}, pairs),
+  CHECK_THROWS_WITH(grid.find_pairs(centres, std::vector<double>{1.0, -1.0}, PeriodicDomain{}, pairs),
                     Catch::Contains("radius[1]"));
   centres[0].x() = std::nan("");
-  CHECK_THROWS_WITH(grid.find_pairs(centres, std::vector<double>{1.0, 1.0}, BroadphaseDomain{}, pairs),
+  CHECK_THROWS_WITH(grid.find_pairs(centres, std::vector<double>{1.0, 1.0}, PeriodicDomain{}, pairs),
                     Catch::Contains("sphere 0"));
   centres[0].x() = 0.0;
-  const BroadphaseDomain tiny{Vec3::Zero(), Vec3::Constant(3.0), {true, false, false}};
+  const PeriodicDomain tiny{Vec3::Zero(), Vec3::Constant(3.0), {true, false, false}};
   CHECK_THROWS_WITH(grid.find_pairs(centres, std::vector<double>{1.0, 1.0}, tiny, pairs),
                     Catch::Contains("half the period"));
   CHECK_NOTHROW(grid.find_pairs(std::span<const Vec3>{}, std::span<const double>{}, tiny, pairs));

@@ -30,11 +30,11 @@
 
 #include "grainpack/analysis/section.hpp"
 #include "grainpack/analysis/structure.hpp"
-#include "grainpack/contact/contact.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/mesh.hpp"
+#include "grainpack/shapes/pose.hpp"
 #include "grainpack/shapes/sphere.hpp"
 
 namespace grainpack {

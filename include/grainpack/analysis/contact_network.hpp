@@ -79,12 +79,7 @@ std::vector<CandidatePair> candidate_pairs(const View& view, Radius&& radius_of,
   centres.reserve(view.size());
   radii.reserve(view.size());
   view.for_each_particle([&](const auto& shape, const ParticleRecord& r) {
-    Vec3 x = r.pose.position;
-    const BroadphaseDomain& d = view.domain();
-    for (int a = 0; a < 3; ++a) {  // the grid wants centres inside the periodic cell
-      if (d.periodic[a]) x[a] -= (d.upper[a] - d.lower[a]) * std::floor((x[a] - d.lower[a]) / (d.upper[a] - d.lower[a]));
-    }
-    centres.push_back(x);
+    centres.push_back(r.pose.position);  // the grid wraps periodic coordinates itself
     radii.push_back(radius_of(shape) + pad);
   });
   std::vector<CandidatePair> pairs;

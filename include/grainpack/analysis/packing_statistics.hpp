@@ -119,7 +119,7 @@ double packing_fraction(const Source& source, const Eigen::AlignedBox3d& window)
 /// periodic in `domain`: the bulk window that leaves out the wall zones. Throws
 /// std::invalid_argument if nothing is left.
 inline Eigen::AlignedBox3d bulk_window(const Eigen::AlignedBox3d& container, double margin,
-                                       const BroadphaseDomain& domain = {}) {
+                                       const PeriodicDomain& domain = {}) {
   constexpr std::string_view where = "bulk_window";
   detail::require_box(where, "container", container);
   detail::require_non_negative(where, "margin", margin);

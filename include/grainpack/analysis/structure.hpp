@@ -27,12 +27,12 @@
 
 #include <Eigen/Geometry>
 
-#include "grainpack/contact/broadphase.hpp"
-#include "grainpack/contact/contact.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/mesh.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
+#include "grainpack/shapes/pose.hpp"
 #include "grainpack/shapes/sphere.hpp"
 
 namespace grainpack {
@@ -74,7 +74,7 @@ class StructureView {
 
   /// Throws std::invalid_argument if the spans of a type differ in length (velocities and ids
   /// may be empty) or a periodic axis has no positive period.
-  explicit StructureView(std::tuple<ParticleSpan<Shapes>...> sets, BroadphaseDomain domain = {})
+  explicit StructureView(std::tuple<ParticleSpan<Shapes>...> sets, PeriodicDomain domain = {})
       : sets_(std::move(sets)), domain_(domain) {
     constexpr std::string_view where = "StructureView";
     std::size_t offset = 0;
@@ -107,8 +107,8 @@ class StructureView {
 
   /// Number of particles of all types.
   std::size_t size() const { return size_; }
-  const BroadphaseDomain& domain() const { return domain_; }
-  bool periodic() const { return domain_.periodic[0] || domain_.periodic[1] || domain_.periodic[2]; }
+  const PeriodicDomain& domain() const { return domain_; }
+  bool periodic() const { return domain_.any_periodic(); }
 
   template <std::size_t I>
   const auto& set() const { return std::get<I>(sets_); }
@@ -171,7 +171,7 @@ class StructureView {
   }
 
   std::tuple<ParticleSpan<Shapes>...> sets_;
-  BroadphaseDomain domain_;
+  PeriodicDomain domain_;
   std::array<std::size_t, type_count> offsets_{};
   std::size_t size_ = 0;
 };
@@ -193,7 +193,7 @@ class PackedStructure {
 
  public:
   /// The periodic cell of the structure, if any.
-  BroadphaseDomain domain{};
+  PeriodicDomain domain{};
 
   /// Adds a particle of `shape` placed by `pose` (its quaternion is normalised); returns its id.
   /// Throws std::invalid_argument for a non-finite pose or velocity.
@@ -414,7 +414,7 @@ Eigen::AlignedBox3d world_bounds(const S& shape, const Pose& pose) {
 /// periodic axes) under which a body at `position` with bounding `radius` can reach `region`.
 /// Non-periodic domains give the single shift 0.
 template <class F>
-void for_each_periodic_image(const BroadphaseDomain& domain, const Vec3& position, double radius,
+void for_each_periodic_image(const PeriodicDomain& domain, const Vec3& position, double radius,
                              const Eigen::AlignedBox3d& region, F&& f) {
   std::array<std::array<double, 3>, 3> shifts{};
   std::array<int, 3> counts{1, 1, 1};

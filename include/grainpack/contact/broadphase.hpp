@@ -14,27 +14,12 @@
 
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
 
 namespace grainpack {
 
-/// The space the broadphase works in. Along a periodic axis the box [lower, upper) tiles space
-/// and distances are minimum images; along the other axes lower/upper are ignored.
-struct BroadphaseDomain {
-  Vec3 lower = Vec3::Zero();
-  Vec3 upper = Vec3::Ones();
-  std::array<bool, 3> periodic{false, false, false};
-
-  /// `to` moved by whole periods to the image nearest `from` (unchanged on non-periodic axes).
-  Vec3 nearest_image(const Vec3& from, const Vec3& to) const {
-    Vec3 out = to;
-    for (int a = 0; a < 3; ++a) {
-      if (!periodic[a]) continue;
-      const double period = upper[a] - lower[a];
-      out[a] -= period * std::round((to[a] - from[a]) / period);
-    }
-    return out;
-  }
-};
+/// The former name of PeriodicDomain, kept so that code written against it compiles.
+using BroadphaseDomain = PeriodicDomain;
 
 /// A pair of indices into the centre and radius arrays, first < second.
 struct CandidatePair {
@@ -56,7 +41,7 @@ class HierarchicalGrid {
   /// `pairs`, sorted by (first, second). Radii finite and > 0; along a periodic axis the largest
   /// diameter must be below half the period (so the minimum image is the only overlapping one).
   void find_pairs(std::span<const Vec3> centres, std::span<const double> radii,
-                  const BroadphaseDomain& domain, std::vector<CandidatePair>& pairs) {
+                  const PeriodicDomain& domain, std::vector<CandidatePair>& pairs) {
     constexpr const char* where = "HierarchicalGrid::find_pairs";
     if (centres.size() != radii.size()) {
       detail::throw_invalid(where, "centres and radii differ in length");
@@ -129,7 +114,7 @@ class HierarchicalGrid {
   }
 
   void build_levels(std::span<const Vec3> centres, std::span<const double> radii,
-                    const BroadphaseDomain& domain, const Vec3& lo, const Vec3& hi, double r_min) {
+                    const PeriodicDomain& domain, const Vec3& lo, const Vec3& hi, double r_min) {
     const std::size_t count = centres.size();
     for (int a = 0; a < 3; ++a) {
       if (!std::isfinite(hi[a] - lo[a])) {  // the cell sizing below would never end
@@ -215,7 +200,7 @@ class HierarchicalGrid {
   }
 
   void query(std::span<const Vec3> centres, std::span<const double> radii,
-             const BroadphaseDomain& domain, std::vector<CandidatePair>& pairs) {
+             const PeriodicDomain& domain, std::vector<CandidatePair>& pairs) {
     Vec3 period = Vec3::Zero();
     for (int a = 0; a < 3; ++a) {
       if (domain.periodic[a]) period[a] = domain.upper[a] - domain.lower[a];
@@ -289,11 +274,11 @@ class HierarchicalGrid {
     pairs.swap(sorted_);
   }
 
-  std::array<int, 3> cell_of(const Level& level, const Vec3& x, const BroadphaseDomain& d) const {
+  std::array<int, 3> cell_of(const Level& level, const Vec3& x, const PeriodicDomain& d) const {
     std::array<int, 3> c{};
+    const Vec3 w = d.wrap(x);  // on a periodic axis the cells tile [lower, upper)
     for (int a = 0; a < 3; ++a) {
-      double t = (x[a] - level.origin[a]) / level.cell[a];
-      if (d.periodic[a]) t -= level.cells[a] * std::floor(t / level.cells[a]);
+      const double t = (w[a] - level.origin[a]) / level.cell[a];
       c[a] = std::clamp(static_cast<int>(t), 0, level.cells[a] - 1);
     }
     return c;

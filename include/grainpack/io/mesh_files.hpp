@@ -28,10 +28,10 @@
 #include <Eigen/Geometry>
 
 #include "grainpack/analysis/structure.hpp"
-#include "grainpack/contact/contact.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/io/detail/files.hpp"
 #include "grainpack/shapes/mesh.hpp"
+#include "grainpack/shapes/pose.hpp"
 
 namespace grainpack {
 

@@ -14,12 +14,13 @@
 #include <Eigen/Geometry>
 
 #include "grainpack/analysis/section.hpp"
-#include "grainpack/contact/broadphase.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/dem/walls.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/shapes/concepts.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
+#include "grainpack/shapes/pose.hpp"
 #include "grainpack/shapes/sphere.hpp"
 
 namespace grainpack {
@@ -52,9 +53,9 @@ inline void validate(const Container& c, const char* where = "Container") {
 }
 
 /// The broadphase domain a World needs for `container`: set it as WorldDef::domain.
-inline BroadphaseDomain periodic_domain(const Container& container) {
+inline PeriodicDomain periodic_domain(const Container& container) {
   validate(container, "periodic_domain");
-  return BroadphaseDomain{container.lower, container.upper, container.periodic};
+  return PeriodicDomain{container.lower, container.upper, container.periodic};
 }
 
 /// `def` with its domain set to the container's periodic axes.
@@ -83,7 +84,7 @@ void for_each_particle_set(const World<Ws...>& world, F&& f) {
 /// Throws unless the World's periodic axes and periods are the container's.
 template <Shape... Ws>
 void require_matching_domain(const World<Ws...>& world, const Container& c, const char* where) {
-  const BroadphaseDomain& d = world.def().domain;
+  const PeriodicDomain& d = world.def().domain;
   for (int a = 0; a < 3; ++a) {
     if (d.periodic[a] != c.periodic[a]) {
       throw_invalid(where, "the World's periodic axes differ from the container's (axis " +

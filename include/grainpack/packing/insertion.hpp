@@ -81,7 +81,7 @@ class InsertionGrid {
     std::uint32_t type, index;
   };
 
-  InsertionGrid(double smallest_radius, const BroadphaseDomain& domain)
+  InsertionGrid(double smallest_radius, const PeriodicDomain& domain)
       : base_(smallest_radius), domain_(domain) {}
 
   void insert(const Vec3& centre, double radius, std::uint32_t type, std::uint32_t index) {
@@ -177,7 +177,7 @@ class InsertionGrid {
   }
 
   double base_;
-  BroadphaseDomain domain_;
+  PeriodicDomain domain_;
   std::vector<Level> levels_;
 };
 
@@ -226,7 +226,7 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
   if (options.progress.interval_steps == 0) {
     detail::throw_invalid(where, "progress.interval_steps", 0.0, ">= 1");
   }
-  const BroadphaseDomain& domain = world.def().domain;
+  const PeriodicDomain& domain = world.def().domain;
   for (int a = 0; a < 3; ++a) {
     if (region.periodic[a] != domain.periodic[a] ||
         (region.periodic[a] &&
