@@ -18,12 +18,12 @@
 #include <vector>
 
 #include "packing_example.hpp"
-#include "grainpack/analysis/order_parameter.hpp"
-#include "grainpack/analysis/packing_statistics.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/deposition.hpp"
 #include "grainpack/packing/insertion.hpp"
 #include "grainpack/packing/shape_set.hpp"
+#include "grainpack/structure/order_parameter.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
 
 int main(int argc, char** argv) {
   return examples::run_main("pack_spheres", [&] {

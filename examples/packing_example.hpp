@@ -26,8 +26,6 @@
 
 #include "example_output.hpp"
 #include "grainpack/analysis/clipping.hpp"
-#include "grainpack/analysis/packing_statistics.hpp"
-#include "grainpack/analysis/world_structure.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/io/csv.hpp"
 #include "grainpack/io/svg.hpp"
@@ -38,6 +36,8 @@
 #include "grainpack/packing/progress.hpp"
 #include "grainpack/packing/shape_set.hpp"
 #include "grainpack/random.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
+#include "grainpack/structure/world_structure.hpp"
 
 namespace examples {
 

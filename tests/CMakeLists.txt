@@ -57,6 +57,20 @@ foreach(group IN LISTS grainpack_test_groups)
   endforeach()
 endforeach()
 
+# No include runs upward through the layers of include/grainpack/ (order in tests/layers.cmake).
+# A planted upward include must fail the same script, so the check cannot pass by matching nothing.
+add_test(NAME "layers: no header includes a header of a higher layer"
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set(layer_fixture ${CMAKE_CURRENT_BINARY_DIR}/layer_fixture)
+file(CONFIGURE OUTPUT ${layer_fixture}/grainpack/shapes/sphere.hpp
+     CONTENT "#pragma once\n#include \"grainpack/dem/world.hpp\"\n")
+file(CONFIGURE OUTPUT ${layer_fixture}/grainpack/dem/world.hpp CONTENT "#pragma once\n")
+add_test(NAME "layers: the check rejects a shape header that includes the World"
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${layer_fixture} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set_tests_properties("layers: the check rejects a shape header that includes the World"
+                     PROPERTIES PASS_REGULAR_EXPRESSION "shapes/sphere.hpp:2: shapes/ \\(rank 1\\) includes grainpack/dem/world.hpp")
+
 # Packaging checks (header self-containment, install, consumer project); the sanitizer build
 # turns them off: they test the package, not the code.
 option(GRAINPACK_PACKAGE_TESTS "Test that headers stand alone and the installed package works" ON)

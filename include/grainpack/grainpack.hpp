@@ -2,7 +2,8 @@
 // grainpack: realistic particle shapes and dense random packing for concrete technology.
 #pragma once
 
-// Umbrella header: everything public. Each header below also compiles on its own.
+// Umbrella header: everything public, layer by layer (lower first). Each header below also
+// compiles on its own.
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/concepts.hpp"
 #include "grainpack/shapes/convex_polyhedron.hpp"
@@ -17,16 +18,13 @@
 #include "grainpack/shapes/sphere.hpp"
 
 #include "grainpack/analysis/clipping.hpp"
-#include "grainpack/analysis/contact_network.hpp"
 #include "grainpack/analysis/mixture.hpp"
-#include "grainpack/analysis/order_parameter.hpp"
-#include "grainpack/analysis/packing_statistics.hpp"
-#include "grainpack/analysis/section.hpp"
+#include "grainpack/analysis/particle_size.hpp"
 #include "grainpack/analysis/regression.hpp"
+#include "grainpack/analysis/section.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/analysis/sieve_size.hpp"
 #include "grainpack/analysis/structure.hpp"
-#include "grainpack/analysis/world_structure.hpp"
 
 #include "grainpack/grading/achieved_grading.hpp"
 #include "grainpack/grading/size_distribution.hpp"
@@ -48,6 +46,11 @@
 #include "grainpack/packing/insertion.hpp"
 #include "grainpack/packing/progress.hpp"
 #include "grainpack/packing/shape_set.hpp"
+
+#include "grainpack/structure/contact_network.hpp"
+#include "grainpack/structure/order_parameter.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
+#include "grainpack/structure/world_structure.hpp"
 
 #include "grainpack/io/checkpoint.hpp"
 #include "grainpack/io/csv.hpp"

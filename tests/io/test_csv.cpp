@@ -10,9 +10,9 @@
 #include <catch2/catch.hpp>
 
 #include "grainpack/analysis/shape_indices.hpp"
-#include "grainpack/analysis/world_structure.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/io/csv.hpp"
+#include "grainpack/structure/world_structure.hpp"
 #include "io/io_test_support.hpp"
 
 using grainpack::Vec3;

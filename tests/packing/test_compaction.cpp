@@ -9,12 +9,12 @@
 
 #include <catch2/catch.hpp>
 
-#include "grainpack/analysis/contact_network.hpp"
-#include "grainpack/analysis/order_parameter.hpp"
-#include "grainpack/analysis/packing_statistics.hpp"
-#include "grainpack/analysis/world_structure.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/insertion.hpp"
+#include "grainpack/structure/contact_network.hpp"
+#include "grainpack/structure/order_parameter.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
+#include "grainpack/structure/world_structure.hpp"
 
 using namespace grainpack;
 

@@ -4,8 +4,8 @@
 
 // A packed structure described without a stepper: per shape type, spans of shapes, positions,
 // orientations (and optionally velocities and ids). The writers of io/ and the structure
-// analysis of analysis/packing_statistics.hpp take any "structure source": a StructureView, a
-// PackedStructure (which owns its particles), or a World once analysis/world_structure.hpp is
+// analysis of structure/packing_statistics.hpp take any "structure source": a StructureView, a
+// PackedStructure (which owns its particles), or a World once structure/world_structure.hpp is
 // included. A host code with its own stepper points a StructureView at its own arrays.
 
 #include <algorithm>
@@ -238,7 +238,7 @@ class PackedStructure {
 };
 
 /// structure_of: the StructureView of a structure source. Overloads for World are in
-/// analysis/world_structure.hpp; a host code may add one for its own type (found by ADL).
+/// structure/world_structure.hpp; a host code may add one for its own type (found by ADL).
 template <Shape... Shapes>
 StructureView<Shapes...> structure_of(const StructureView<Shapes...>& view) {
   return view;

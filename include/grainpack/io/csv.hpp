@@ -18,10 +18,10 @@
 
 #include <Eigen/Geometry>
 
-#include "grainpack/analysis/packing_statistics.hpp"
 #include "grainpack/analysis/structure.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/io/detail/files.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
 
 namespace grainpack {
 

@@ -6,7 +6,7 @@
 // wall: the ITZ), plane-section area fractions (Delesse), coordination numbers, and the sizes,
 // S-V fits and grading of the packed particles. Every function takes a structure source
 // (analysis/structure.hpp): a StructureView of a host code's arrays, a PackedStructure, or a
-// World with analysis/world_structure.hpp included.
+// World with structure/world_structure.hpp included.
 //
 // Exactness (see analysis/clipping.hpp): particles cut by a window are counted by their exact
 // volume inside it for polytopes (clipping) and to 1e-12 for spheres and ellipsoids (quadrature
@@ -27,7 +27,6 @@
 #include <Eigen/Geometry>
 
 #include "grainpack/analysis/clipping.hpp"
-#include "grainpack/analysis/contact_network.hpp"
 #include "grainpack/analysis/particle_size.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/section.hpp"
@@ -38,6 +37,7 @@
 #include "grainpack/grading/achieved_grading.hpp"
 #include "grainpack/grading/size_distribution.hpp"
 #include "grainpack/random.hpp"
+#include "grainpack/structure/contact_network.hpp"
 
 namespace grainpack {
 

@@ -3,9 +3,9 @@
 #pragma once
 
 // The World as a structure source: with this header included, every writer of io/ and every
-// function of analysis/packing_statistics.hpp accepts a World where it accepts a StructureView.
-// The rest of the analysis layer never names the World, so host codes with their own stepper
-// use it unchanged.
+// function of structure/packing_statistics.hpp accepts a World where it accepts a StructureView.
+// No other header of structure/ or analysis/ names the World, so host codes with their own
+// stepper use them unchanged.
 
 #include <tuple>
 

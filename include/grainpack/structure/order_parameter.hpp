@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "grainpack/analysis/contact_network.hpp"
 #include "grainpack/analysis/structure.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/structure/contact_network.hpp"
 
 namespace grainpack {
 

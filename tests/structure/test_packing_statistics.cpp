@@ -11,11 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "grainpack/analysis/clipping.hpp"
-#include "grainpack/analysis/contact_network.hpp"
-#include "grainpack/analysis/order_parameter.hpp"
-#include "grainpack/analysis/packing_statistics.hpp"
 #include "grainpack/analysis/structure.hpp"
-#include "grainpack/analysis/world_structure.hpp"
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/grading/size_distribution.hpp"
@@ -25,6 +21,10 @@
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/random_octahedron.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "grainpack/structure/contact_network.hpp"
+#include "grainpack/structure/order_parameter.hpp"
+#include "grainpack/structure/packing_statistics.hpp"
+#include "grainpack/structure/world_structure.hpp"
 #include "support/test_shapes.hpp"
 
 using grainpack::ConvexPolyhedron;
@@ -57,7 +57,7 @@ Region periodic_window(grainpack::Rng& rng, int n, double period = 1.0) {
 
 }  // namespace
 
-TEST_CASE("Packing fraction: simple cubic spheres give pi/6 in any window of whole periods", "[analysis][packing]") {
+TEST_CASE("Packing fraction: simple cubic spheres give pi/6 in any window of whole periods", "[structure]") {
   // Every window boundary cuts spheres (through their centres for the first window, off
   // centre for the others), so the exactness of the partial volumes is what is tested.
   grainpack::PackedStructure<Sphere> lattice;
@@ -75,7 +75,7 @@ TEST_CASE("Packing fraction: simple cubic spheres give pi/6 in any window of who
         Approx(pi / 6.0).epsilon(1e-10));
 }
 
-TEST_CASE("Packing fraction: FCC spheres give pi/sqrt(18) = 0.7405", "[analysis][packing]") {
+TEST_CASE("Packing fraction: FCC spheres give pi/sqrt(18) = 0.7405", "[structure]") {
   // Kepler's density, pi / sqrt(18) = 0.74048 (Hales 2005 proved it the densest).
   const double a = 1.0, r = a / (2.0 * std::numbers::sqrt2);
   const std::array<Vec3, 4> basis{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
@@ -91,7 +91,7 @@ TEST_CASE("Packing fraction: FCC spheres give pi/sqrt(18) = 0.7405", "[analysis]
   }
 }
 
-TEST_CASE("Packing fraction: rotated polyhedra and ellipsoids on a lattice are exact", "[analysis][packing]") {
+TEST_CASE("Packing fraction: rotated polyhedra and ellipsoids on a lattice are exact", "[structure]") {
   grainpack::Rng rng(13);
   // Equal orientations on a unit lattice, sized to fit their cells: the fraction is V / 1.
   const Eigen::Quaterniond q = random_rotation(rng);
@@ -115,7 +115,7 @@ TEST_CASE("Packing fraction: rotated polyhedra and ellipsoids on a lattice are e
   CHECK(grainpack::packing_fraction(ellipsoids, window) == Approx(ellipsoid.volume()).epsilon(1e-10));
 }
 
-TEST_CASE("Packing fraction: a host shape is counted through its mesh to 0.1%", "[analysis][packing]") {
+TEST_CASE("Packing fraction: a host shape is counted through its mesh to 0.1%", "[structure]") {
   // Shapes the library cannot clip exactly are clipped as meshes at R/16, and the kept mesh
   // fraction scales the exact volume; the residual error is that of the mesh's shape, well
   // below 0.1% here (an ellipsoid's mesh volume at R/16 is 0.2% low, mostly cancelled).
@@ -129,7 +129,7 @@ TEST_CASE("Packing fraction: a host shape is counted through its mesh to 0.1%", 
   CHECK(grainpack::packing_fraction(lattice, periodic_window(rng, 2)) == Approx(host.volume()).epsilon(1e-3));
 }
 
-TEST_CASE("Packing fraction: a periodic structure counts the images across the cell faces", "[analysis][packing]") {
+TEST_CASE("Packing fraction: a periodic structure counts the images across the cell faces", "[structure]") {
   // Sphere centres on the faces of the periodic cell [0, 4)^3: without the images half of each
   // boundary sphere would be missing.
   grainpack::PackedStructure<Sphere> lattice;
@@ -143,7 +143,7 @@ TEST_CASE("Packing fraction: a periodic structure counts the images across the c
         Approx(pi / 6.0).epsilon(1e-10));
 }
 
-TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and peaks at one radius", "[analysis][packing]") {
+TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and peaks at one radius", "[structure]") {
   // Spheres of radius R on a square lattice of spacing 2R, touching the wall z = 0: the solid
   // area fraction at height z is pi (R^2 - (z - R)^2) / (2R)^2, so a slab [z0, z1] holds
   // pi / (4 R^2) * integral of that bracket (Desmond & Weeks 2009 for the shape of the wall
@@ -171,7 +171,7 @@ TEST_CASE("Packing profile: a layer of spheres on a wall is zero at the wall and
   for (std::size_t k = 0; k < 16; ++k) CHECK(upper.fraction[k] == Approx(profile.fraction[15 - k]).margin(1e-12).epsilon(0));
 }
 
-TEST_CASE("Packing profile: a slab's value is the mean of the plane area fractions across it", "[analysis][packing]") {
+TEST_CASE("Packing profile: a slab's value is the mean of the plane area fractions across it", "[structure]") {
   // Two independent paths: the 3D clip of each polyhedron by the slab, and Simpson's rule over
   // exact section areas. Between the heights of the vertices the area of a polyhedron's section
   // is a quadratic (Simpson is exact there); a fine composite rule bounds the kinks.
@@ -249,7 +249,7 @@ grainpack::PackedStructure<Sphere, ConvexPolyhedron> random_arrangement(grainpac
 
 }  // namespace
 
-TEST_CASE("Delesse: the mean section area fraction over random planes is the volume fraction", "[analysis][packing]") {
+TEST_CASE("Delesse: the mean section area fraction over random planes is the volume fraction", "[structure]") {
   // Delesse (1847): E[A_A] = V_V for isotropic uniform random sections; for parallel planes at
   // uniform random offsets it holds for any structure (Cavalieri), with a sampling error the
   // standard error measures. Checked within 3 standard errors, for a normal along an axis and
@@ -271,7 +271,7 @@ TEST_CASE("Delesse: the mean section area fraction over random planes is the vol
   }
 }
 
-TEST_CASE("Section area fraction: exact for spheres cut through their centres", "[analysis][packing]") {
+TEST_CASE("Section area fraction: exact for spheres cut through their centres", "[structure]") {
   // The plane z = 0 through a simple cubic layer of unit-spacing spheres of radius 0.5: every
   // cell of the window [0, 4] x [0, 4] holds pi/4 of a disc.
   grainpack::PackedStructure<Sphere> lattice;
@@ -285,7 +285,7 @@ TEST_CASE("Section area fraction: exact for spheres cut through their centres", 
   CHECK(f.particles_cut == 25);
 }
 
-TEST_CASE("Coordination: a simple cubic lattice has 6 contacts per particle", "[analysis][packing]") {
+TEST_CASE("Coordination: a simple cubic lattice has 6 contacts per particle", "[structure]") {
   grainpack::PackedStructure<Sphere> periodic;
   periodic.domain.lower = Vec3::Zero();
   periodic.domain.upper = Vec3::Constant(4.0);
@@ -319,7 +319,7 @@ TEST_CASE("Coordination: a simple cubic lattice has 6 contacts per particle", "[
   CHECK(touching[0].distance == Approx(1e-6).margin(1e-9).epsilon(0));
 }
 
-TEST_CASE("Coordination: from the World's contact list", "[analysis][packing]") {
+TEST_CASE("Coordination: from the World's contact list", "[structure]") {
   // A 3 x 3 x 3 block of slightly overlapping spheres in a World without gravity: after one
   // step its contact list gives the same 54 bonds as the geometry.
   grainpack::World<Sphere> world(grainpack::WorldDef{.gravity = Vec3::Zero()});
@@ -333,7 +333,7 @@ TEST_CASE("Coordination: from the World's contact list", "[analysis][packing]") 
   CHECK(grainpack::coordination_statistics(world, 0.0).particle_contacts == 54);
 }
 
-TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "[analysis][order]") {
+TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "[structure][order]") {
   // Addition theorem: sum_m |Y_lm(r)|^2 = (2l + 1) / (4 pi), so one bond has Q_l = 1.
   grainpack::Rng rng(17);
   for (int l = 0; l <= 12; ++l) {
@@ -365,7 +365,7 @@ TEST_CASE("Bond order: Q_l of single bonds and of the ideal neighbour shells", "
   CHECK(grainpack::bond_order_parameter(hcp, 6) == Approx(0.48476).margin(1e-5).epsilon(0));
 }
 
-TEST_CASE("Bond order: Q6 of an FCC packing is 0.5745, of random points about N^-1/2", "[analysis][order]") {
+TEST_CASE("Bond order: Q6 of an FCC packing is 0.5745, of random points about N^-1/2", "[structure][order]") {
   const double r = 1.0 / (2.0 * std::numbers::sqrt2);
   const std::array<Vec3, 4> basis{Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
   grainpack::PackedStructure<Sphere> fcc;
@@ -392,7 +392,7 @@ TEST_CASE("Bond order: Q6 of an FCC packing is 0.5745, of random points about N^
   CHECK(q6 < 0.1);
 }
 
-TEST_CASE("Sizes: S-V fits and grading of the packed particles", "[analysis][packing]") {
+TEST_CASE("Sizes: S-V fits and grading of the packed particles", "[structure]") {
   // Spheres of any sizes lie on S = 4.836 V^(2/3) exactly (He et al. 2015, Eq. 1).
   grainpack::Rng rng(19);
   grainpack::PackedStructure<Sphere, ConvexPolyhedron> mixed;
@@ -430,7 +430,7 @@ TEST_CASE("Sizes: S-V fits and grading of the packed particles", "[analysis][pac
   CHECK(grading.achieved_percent.back() == Approx(100.0));
 }
 
-TEST_CASE("Packing statistics: bad input is rejected with the parameter named", "[analysis][packing]") {
+TEST_CASE("Packing statistics: bad input is rejected with the parameter named", "[structure]") {
   grainpack::PackedStructure<Sphere> one;
   one.add(Sphere(1.0), at(Vec3::Zero()));
   CHECK_THROWS_WITH(grainpack::packing_fraction(one, Region(Vec3::Zero(), Vec3(1, 0, 1))),
@@ -447,7 +447,7 @@ TEST_CASE("Packing statistics: bad input is rejected with the parameter named", 
   CHECK_THROWS_WITH(grainpack::bond_order_parameter(std::vector<Vec3>{Vec3::UnitX()}, -1), Catch::Contains("l = -1"));
 }
 
-TEST_CASE("Structure view: a host code's own arrays, ids and all", "[analysis][packing]") {
+TEST_CASE("Structure view: a host code's own arrays, ids and all", "[structure]") {
   // A host stepper keeps its particles in its own arrays; a StructureView points at them.
   std::vector<Sphere> shapes(27, Sphere(0.5));
   std::vector<Vec3> positions;
