@@ -14,10 +14,12 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <catch2/catch.hpp>
 
 #include "grainpack/dem/world.hpp"
+#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/container.hpp"
 #include "grainpack/packing/insertion.hpp"
@@ -35,27 +37,10 @@ using PackingWorld = World<Sphere, ConvexPolyhedron>;
 /// (ctest --test-dir build -R Determinism --output-on-failure) and copy the "state hash" it prints.
 constexpr std::uint64_t stored_hash = 0xbd1294f78ce615f6ull;
 
-/// FNV-1a, 64 bits (Fowler, Noll, Vo; the IETF draft's offset basis and prime), over raw bytes.
-class Fnv1a64 {
- public:
-  void bytes(const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= p[i];
-      hash_ *= 1099511628211ull;
-    }
-  }
-  void doubles(const double* values, std::size_t count) { bytes(values, count * sizeof(double)); }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 14695981039346656037ull;
-};
-
 /// Positions, orientations (w, x, y, z), velocities and angular velocities of every particle in
 /// id order, as raw bytes, plus the time and step count.
 std::uint64_t state_hash(const PackingWorld& world) {
-  Fnv1a64 h;
+  detail::Fnv1a64 h;
   for (std::size_t id = 0; id < world.size(); ++id) {
     const Pose pose = world.pose(id);
     const Vec3 v = world.velocity(id), w = world.angular_velocity(id);
@@ -123,4 +108,22 @@ TEST_CASE("Determinism: a seeded packing run gives the stored bits", "[determini
        "then set stored_hash in tests/test_determinism.cpp to the state hash printed above and "
        "say why in the commit. Otherwise find what changed the bits.");
   CHECK(hash == stored_hash);
+}
+
+TEST_CASE("Determinism: the state hash is 64-bit FNV-1a (published test vectors)", "[determinism]") {
+  // The offset basis is 14695981039346656037: a digit short (1469598103934665603) still
+  // reproduces itself, so only the published values catch it.
+  const auto of = [](std::string_view text) {
+    detail::Fnv1a64 h;
+    h.bytes(text.data(), text.size());
+    return h.value();
+  };
+  CHECK(of("") == 0xcbf29ce484222325ull);
+  CHECK(of("a") == 0xaf63dc4c8601ec8cull);
+  CHECK(of("foobar") == 0x85944171f73967e8ull);
+  // Fed in pieces or at once: the same hash.
+  detail::Fnv1a64 pieces;
+  pieces.bytes("foo", 3);
+  pieces.bytes("bar", 3);
+  CHECK(pieces.value() == of("foobar"));
 }

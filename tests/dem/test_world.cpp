@@ -10,6 +10,7 @@
 
 #include "support/test_shapes.hpp"
 #include "grainpack/dem/world.hpp"
+#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/convex_polyhedron.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
@@ -356,15 +357,14 @@ TEST_CASE("World: a seeded run is bit-for-bit reproducible", "[dem][world]") {
       else world.add(grainpack::Ellipsoid(6e-4, 4e-4, 3e-4), Pose{at, Quat(q[0], q[1], q[2], q[3])});
     }
     world.step(3000);
-    std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over the raw bytes of the state
+    grainpack::detail::Fnv1a64 hash;  // over the raw bytes of the state
     for (std::size_t id = 0; id < world.size(); ++id) {
       const Pose p = world.pose(id);
       const double values[7] = {p.position.x(), p.position.y(), p.position.z(), p.orientation.w(),
                                 p.orientation.x(), p.orientation.y(), p.orientation.z()};
-      const auto* bytes = reinterpret_cast<const unsigned char*>(values);
-      for (std::size_t b = 0; b < sizeof values; ++b) hash = (hash ^ bytes[b]) * 1099511628211ull;
+      hash.doubles(values, 7);
     }
-    return hash;
+    return hash.value();
   };
   CHECK(run() == run());
 }

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -7,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/packing/insertion.hpp"
 
 using namespace grainpack;
@@ -51,19 +54,26 @@ std::size_t outside(const ParticleSet<S>& set, const Container& box) {
   return count;
 }
 
-std::uint64_t state_hash(const World<ConvexPolyhedron>& world) {
-  std::uint64_t h = 1469598103934665603ull;
-  const auto mix = [&](double v) {
-    h ^= std::bit_cast<std::uint64_t>(v);
-    h *= 1099511628211ull;
-  };
-  const auto& set = world.particles<ConvexPolyhedron>();
-  for (std::size_t i = 0; i < set.size(); ++i) {
-    for (int a = 0; a < 3; ++a) mix(set.position[i][a]);
-    for (int a = 0; a < 4; ++a) mix(set.orientation[i].coeffs()[a]);
-    mix(set.shape[i].volume());
-  }
-  return h;
+/// FNV-1a over the raw bytes of each particle's position, orientation (x, y, z, w) and volume,
+/// shape type by shape type.
+template <Shape... Ws>
+std::uint64_t state_hash(const World<Ws...>& world) {
+  detail::Fnv1a64 h;
+  detail::for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const double volume = set.shape[i].volume();
+      h.doubles(set.position[i].data(), 3);
+      h.doubles(set.orientation[i].coeffs().data(), 4);
+      h.doubles(&volume, 1);
+    }
+  });
+  return h.value();
+}
+
+std::string hex(std::uint64_t value) {
+  std::ostringstream out;
+  out << "0x" << std::hex << std::setw(16) << std::setfill('0') << value << "ull";
+  return out.str();
 }
 
 }  // namespace
@@ -162,6 +172,46 @@ TEST_CASE("Insertion: the same seed gives the same state, another seed another",
   };
   CHECK(run(21) == run(21));
   CHECK(run(21) != run(22));
+}
+
+TEST_CASE("Insertion: seeded runs give the stored bits", "[packing][insertion]") {
+  // The placements depend on the random draws and the exact narrowphase only, not on how the
+  // bounding-sphere hash finds the candidates: a change of the hash must keep these bits. A
+  // change is legitimate only with a change of the draws, the narrowphase or the placement rule.
+  // To regenerate, run this test and copy the hashes it prints.
+  const auto walled = [] {
+    Rng rng(21);
+    World<ConvexPolyhedron> world;
+    const Container box{Vec3::Zero(), Vec3(8.0, 8.0, 8.0)};
+    insert_random(world, box, sample_particles(cement_octahedron_set(), uniform_by_volume(1.0, 2.0), 80, rng), rng);
+    return state_hash(world);
+  };
+  // Periodic sides, polyhedra: neighbours found through the images across the cell faces.
+  const auto periodic = [] {
+    Rng rng(8);
+    const Container box{Vec3::Zero(), Vec3(20.0, 20.0, 8.0), {true, true, false}};
+    World<ConvexPolyhedron> world(with_container(WorldDef{}, box));
+    insert_random(world, box,
+                  sample_particles_to_volume(nine_polyhedra_set(Table2Column::revised), uniform_by_volume(1.0, 2.5),
+                                             0.15 * box.volume(), rng),
+                  rng);
+    return state_hash(world);
+  };
+  // Graded spheres (three size classes) already in the World, then ellipsoids among them, one
+  // periodic axis.
+  const auto mixed = [] {
+    Rng rng(12);
+    const Container box{Vec3::Zero(), Vec3(14.0, 10.0, 10.0), {true, false, false}};
+    World<Sphere, Ellipsoid> world(with_container(WorldDef{}, box));
+    insert_random(world, box, sample_particles(sphere_set(), fuller(0.4, 2.5, 0.5), 150, rng), rng);
+    insert_random(world, box, sample_particles(gravel_ellipsoid_set(), uniform_by_volume(0.8, 1.6), 40, rng), rng);
+    return state_hash(world);
+  };
+  const std::uint64_t hashes[3] = {walled(), periodic(), mixed()};
+  INFO("hashes " << hex(hashes[0]) << ", " << hex(hashes[1]) << ", " << hex(hashes[2]));
+  CHECK(hashes[0] == 0x9687a01b43fe1e34ull);
+  CHECK(hashes[1] == 0xded76f3bbfe3ecb2ull);
+  CHECK(hashes[2] == 0x178d4a6ec5f7b058ull);
 }
 
 TEST_CASE("Insertion: progress reports and a stop request", "[packing][insertion]") {

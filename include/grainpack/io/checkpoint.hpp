@@ -26,6 +26,7 @@
 
 #include "grainpack/dem/material.hpp"
 #include "grainpack/dem/world.hpp"
+#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/random.hpp"
 #include "grainpack/shapes/concepts.hpp"
 #include "grainpack/shapes/convex_polyhedron.hpp"
@@ -325,16 +326,6 @@ namespace detail {
 inline constexpr char checkpoint_magic[8] = {'G', 'P', 'C', 'H', 'K', 'P', 'T', '\0'};
 inline constexpr std::uint32_t checkpoint_version = 1;
 inline constexpr std::size_t checkpoint_header_size = 32;
-
-/// FNV-1a, 64 bits (Fowler, Noll, Vo; the IETF draft's offset basis and prime).
-inline std::uint64_t fnv1a64(const unsigned char* data, std::size_t size) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= data[i];
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
 
 template <class W>
 struct WorldShapes;
