@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -131,6 +134,72 @@ TEST_CASE("Broadphase: work per sphere stays bounded as the size ratio grows", "
   const double tests_small = static_cast<double>(grid.distance_tests());
   grid.find_pairs(large.centres, large.radii, PeriodicDomain{}, pairs);
   CHECK(grid.distance_tests() / tests_small == Approx(2.0).epsilon(0.15));
+}
+
+TEST_CASE("Broadphase: spheres added one at a time are found as by brute force", "[contact][broadphase]") {
+  // Random sequential insertion's use: each query sees every sphere added before it. Some
+  // centres lie outside the bounds given to start() and some radii outside its radii (both
+  // still exact), and periodic centres sit whole periods away.
+  grainpack::Rng rng(31);
+  const std::array<std::array<bool, 3>, 3> periodicities{
+      {{false, false, false}, {true, true, false}, {true, true, true}}};
+  for (const auto& periodic : periodicities) {
+    for (const double ratio : {1.0, 20.0}) {
+      const double side = 1.0;
+      const Cloud cloud = random_cloud(rng, 1500, ratio, side);
+      const PeriodicDomain domain{Vec3::Zero(), Vec3::Constant(side), periodic};
+      const std::vector<double> declared(cloud.radii.begin(), cloud.radii.begin() + 1000);
+      HierarchicalGrid grid;
+      grid.start(declared, Vec3::Constant(0.2), Vec3::Constant(0.8), domain);
+      Cloud added;
+      std::size_t found = 0, mismatches = 0;
+      for (std::size_t i = 0; i < cloud.centres.size(); ++i) {
+        Vec3 x = cloud.centres[i];
+        for (int a = 0; a < 3; ++a) {
+          if (periodic[a] && i % 5 == 0) x[a] += (i % 2 == 0 ? 3.0 : -2.0) * side;
+        }
+        const double r = i % 97 == 0 ? 0.25 : cloud.radii[i];  // beyond the declared radii
+        std::vector<std::uint32_t> near;
+        grid.for_each_near(x, r, [&](std::uint32_t k, const Vec3& image) {
+          near.push_back(k);
+          if (!((image - domain.nearest_image(x, added.centres[k])).norm() < 1e-12)) ++mismatches;
+          return true;
+        });
+        std::sort(near.begin(), near.end());
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t k = 0; k < added.centres.size(); ++k) {
+          const double touch = r + added.radii[k];
+          if ((domain.nearest_image(x, added.centres[k]) - x).squaredNorm() < touch * touch) expected.push_back(k);
+        }
+        if (near != expected) ++mismatches;
+        found += near.size();
+        CHECK(grid.add(x, r) == added.centres.size());
+        added.centres.push_back(x);
+        added.radii.push_back(r);
+      }
+      INFO("ratio " << ratio << " periodic " << periodic[0] << periodic[1] << periodic[2]);
+      CHECK(found > 1000);  // not vacuous
+      CHECK(mismatches == 0);
+    }
+  }
+}
+
+TEST_CASE("Broadphase: a query stops at the first sphere its callback rejects", "[contact][broadphase]") {
+  HierarchicalGrid grid;
+  const std::vector<double> radii(10, 1.0);
+  grid.start(radii, Vec3::Zero(), Vec3::Constant(10.0), PeriodicDomain{});
+  for (int i = 0; i < 10; ++i) grid.add(Vec3(5.0 + 0.1 * i, 5.0, 5.0), 1.0);
+  int calls = 0;
+  CHECK_FALSE(grid.for_each_near(Vec3(5.0, 5.0, 5.0), 1.0, [&](std::uint32_t, const Vec3&) { return ++calls < 3; }));
+  CHECK(calls == 3);
+  CHECK(grid.for_each_near(Vec3(0.0, 0.0, 0.0), 1.0, [](std::uint32_t, const Vec3&) { return false; }));
+  // find_pairs ends the incremental use: nothing added is found after it.
+  std::vector<CandidatePair> pairs;
+  grid.find_pairs(std::vector<Vec3>{Vec3::Zero(), Vec3::Ones()}, std::vector<double>{1.0, 1.0}, PeriodicDomain{}, pairs);
+  CHECK(grid.for_each_near(Vec3(5.0, 5.0, 5.0), 1.0, [](std::uint32_t, const Vec3&) { return false; }));
+  CHECK_THROWS_WITH(HierarchicalGrid().add(Vec3::Zero(), 1.0), Catch::Contains("start()"));
+  CHECK_THROWS_WITH(grid.start(std::vector<double>{1.0, 0.0}, Vec3::Zero(), Vec3::Ones(), PeriodicDomain{}),
+                    Catch::Contains("radius[1]"));
 }
 
 TEST_CASE("Broadphase: bad input is rejected with the offending value", "[contact][broadphase][input]") {

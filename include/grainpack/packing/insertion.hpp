@@ -10,12 +10,12 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "grainpack/contact/broadphase.hpp"
 #include "grainpack/contact/contact.hpp"
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/detail/validate.hpp"
@@ -69,117 +69,6 @@ class PackingError : public std::runtime_error {
 };
 
 namespace detail {
-
-/// Spatial hash of bounding spheres in size classes (levels a factor 2 apart, cells twice the
-/// level's largest radius), for incremental insertion: queries cost O(1) per neighbour whatever
-/// the size ratio, as the hierarchical grid of broadphase.hpp (which only does all-pairs).
-class InsertionGrid {
- public:
-  struct Entry {
-    Vec3 centre;
-    double radius;
-    std::uint32_t type, index;
-  };
-
-  InsertionGrid(double smallest_radius, const PeriodicDomain& domain)
-      : base_(smallest_radius), domain_(domain) {}
-
-  void insert(const Vec3& centre, double radius, std::uint32_t type, std::uint32_t index) {
-    const std::size_t k = level_of(radius);
-    if (k >= levels_.size()) levels_.resize(k + 1);
-    Level& level = levels_[k];
-    if (level.cells.empty()) setup(level, k);
-    std::array<long, 3> c{};
-    for (int a = 0; a < 3; ++a) c[a] = cell_coordinate(level, a, centre[a]);
-    level.cells[key(c)].push_back({centre, radius, type, index});
-  }
-
-  /// Calls f(entry, image_of_query_offset) for every entry whose sphere meets (centre, radius);
-  /// stops early when f returns false. `offset` is entry.centre's image nearest `centre`.
-  template <class F>
-  bool for_each_near(const Vec3& centre, double radius, F&& f) const {
-    for (std::size_t k = 0; k < levels_.size(); ++k) {
-      const Level& level = levels_[k];
-      if (level.cells.empty()) continue;
-      const double reach = radius + level.max_radius;
-      std::array<std::vector<long>, 3> spans;
-      for (int a = 0; a < 3; ++a) {
-        const long lo = cell_coordinate(level, a, centre[a] - reach, false);
-        const long hi = cell_coordinate(level, a, centre[a] + reach, false);
-        if (domain_.periodic[a]) {
-          const long n = level.count[a];
-          if (hi - lo + 1 >= n) {
-            for (long v = 0; v < n; ++v) spans[a].push_back(v);
-          } else {
-            for (long v = lo; v <= hi; ++v) spans[a].push_back(((v % n) + n) % n);
-          }
-        } else {
-          for (long v = lo; v <= hi; ++v) spans[a].push_back(v);
-        }
-      }
-      for (const long x : spans[0]) {
-        for (const long y : spans[1]) {
-          for (const long z : spans[2]) {
-            const auto it = level.cells.find(key({x, y, z}));
-            if (it == level.cells.end()) continue;
-            for (const Entry& e : it->second) {
-              const Vec3 image = nearest_image(centre, e.centre);
-              const double touch = radius + e.radius;
-              if ((image - centre).squaredNorm() < touch * touch && !f(e, image)) return false;
-            }
-          }
-        }
-      }
-    }
-    return true;
-  }
-
-  /// `to` moved by whole periods to the image nearest `from`.
-  Vec3 nearest_image(const Vec3& from, const Vec3& to) const {
-    return domain_.nearest_image(from, to);
-  }
-
- private:
-  struct Level {
-    double max_radius = 0.0;
-    Vec3 cell = Vec3::Ones();
-    std::array<long, 3> count{1, 1, 1};  // cells per periodic axis
-    std::unordered_map<std::uint64_t, std::vector<Entry>> cells;
-  };
-
-  std::size_t level_of(double radius) const {
-    if (!(radius > base_)) return 0;
-    return static_cast<std::size_t>(std::max(0.0, std::ceil(std::log2(radius / base_))));
-  }
-  void setup(Level& level, std::size_t k) const {
-    level.max_radius = std::ldexp(base_, static_cast<int>(k));
-    const double side = 2.0 * level.max_radius;
-    for (int a = 0; a < 3; ++a) {
-      if (domain_.periodic[a]) {
-        const double period = domain_.upper[a] - domain_.lower[a];
-        level.count[a] = std::max(1L, static_cast<long>(std::floor(period / side)));
-        level.cell[a] = period / static_cast<double>(level.count[a]);
-      } else {
-        level.cell[a] = side;
-      }
-    }
-  }
-  long cell_coordinate(const Level& level, int a, double x, bool wrap = true) const {
-    const double origin = domain_.periodic[a] ? domain_.lower[a] : 0.0;
-    long c = static_cast<long>(std::floor((x - origin) / level.cell[a]));
-    if (wrap && domain_.periodic[a]) c = ((c % level.count[a]) + level.count[a]) % level.count[a];
-    return c;
-  }
-  static std::uint64_t key(const std::array<long, 3>& c) {
-    // 21 bits per axis; a collision only merges two cells' lists (never loses an entry).
-    const auto part = [](long v) { return static_cast<std::uint64_t>(v + (1L << 20)) & 0x1FFFFFu; };
-    return part(c[0]) | (part(c[1]) << 21) | (part(c[2]) << 42);
-  }
-
-  double base_;
-  PeriodicDomain domain_;
-  std::vector<Level> levels_;
-};
 
 /// Calls f(set) with the World's particle set of type number `type`.
 template <Shape... Ws, class F>
@@ -264,19 +153,32 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
     }
   }
 
-  // The hash holds the World's particles (any type) and those placed here.
-  double smallest = std::numeric_limits<double>::infinity();
-  for (const auto& p : particles) smallest = std::min(smallest, p.shape.bounding_radius());
+  // The broadphase grid holds the bounding spheres of the World's particles (any type) and of
+  // those placed here; its size classes come from all of their radii.
+  std::vector<double> radii;
+  Vec3 lower = region.lower, upper = region.upper;
   detail::for_each_particle_set(world, [&](const auto& set) {
-    for (double r : set.bounding_radius) smallest = std::min(smallest, r);
+    radii.insert(radii.end(), set.bounding_radius.begin(), set.bounding_radius.end());
+    for (const Vec3& x : set.position) {
+      lower = lower.cwiseMin(x);
+      upper = upper.cwiseMax(x);
+    }
   });
-  detail::require_positive(where, "smallest bounding radius", smallest);
-  detail::InsertionGrid grid(smallest, domain);
+  for (const auto& p : particles) radii.push_back(p.shape.bounding_radius());
+  detail::require_positive(where, "smallest bounding radius", *std::min_element(radii.begin(), radii.end()));
+  HierarchicalGrid grid;
+  grid.start(radii, lower, upper, domain);
+  struct Entry {
+    std::uint32_t type, index;
+  };
+  std::vector<Entry> entries;  // per grid index: the particle's World type and index in its set
+  entries.reserve(radii.size());
   {
     std::uint32_t type = 0;
     detail::for_each_particle_set(world, [&](const auto& set) {
       for (std::size_t i = 0; i < set.size(); ++i) {
-        grid.insert(set.position[i], set.bounding_radius[i], type, static_cast<std::uint32_t>(i));
+        grid.add(set.position[i], set.bounding_radius[i]);
+        entries.push_back({type, static_cast<std::uint32_t>(i)});
       }
       ++type;
     });
@@ -315,7 +217,8 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
       }
       if (!fits) continue;
       const Pose pose{x, q};
-      const bool free = grid.for_each_near(x, bounding, [&](const auto& entry, const Vec3& image) {
+      const bool free = grid.for_each_near(x, bounding, [&](std::uint32_t k, const Vec3& image) {
+        const Entry& entry = entries[k];
         bool apart = true;
         detail::with_particle_set(world, entry.type, [&](const auto& set) {
           const Contact c = collide(shape, pose, set.shape[entry.index],
@@ -330,7 +233,8 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
       const std::size_t id = world.add(std::move(particle.shape), pose, options.velocity, Vec3::Zero(),
                                        options.material);
       const auto index = static_cast<std::uint32_t>(world.template particles<S>().size() - 1);
-      grid.insert(x, bounding, own_type, index);
+      grid.add(x, bounding);
+      entries.push_back({own_type, index});
       result.ids.push_back(id);
       result.placed_volume += volume;
       ++result.placed;
