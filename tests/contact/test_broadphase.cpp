@@ -198,6 +198,8 @@ TEST_CASE("Broadphase: a query stops at the first sphere its callback rejects", 
   grid.find_pairs(std::vector<Vec3>{Vec3::Zero(), Vec3::Ones()}, std::vector<double>{1.0, 1.0}, PeriodicDomain{}, pairs);
   CHECK(grid.for_each_near(Vec3(5.0, 5.0, 5.0), 1.0, [](std::uint32_t, const Vec3&) { return false; }));
   CHECK_THROWS_WITH(HierarchicalGrid().add(Vec3::Zero(), 1.0), Catch::Contains("start()"));
+  CHECK_THROWS_WITH(grid.for_each_near(Vec3(std::nan(""), 0.0, 0.0), 1.0, [](std::uint32_t, const Vec3&) { return true; }),
+                    Catch::Contains("finite"));
   CHECK_THROWS_WITH(grid.start(std::vector<double>{1.0, 0.0}, Vec3::Zero(), Vec3::Ones(), PeriodicDomain{}),
                     Catch::Contains("radius[1]"));
 }

@@ -127,8 +127,13 @@ class HierarchicalGrid {
   /// Calls f(index, image) for every added sphere that meets the sphere (centre, radius):
   /// |image - centre| < radius + its radius, `image` its centre's image nearest `centre`. Stops
   /// early, returning false, when f returns false. The order of the calls is unspecified.
+  /// Centre finite, radius finite and >= 0.
   template <class F>
   bool for_each_near(const Vec3& centre, double radius, F&& f) const {
+    if (!(centre.allFinite() && radius >= 0.0 && std::isfinite(radius))) {
+      // A NaN would reach the cell coordinates' conversion to int, which is undefined for it.
+      detail::throw_invalid("HierarchicalGrid::for_each_near", "centre and radius must be finite, radius >= 0");
+    }
     const Vec3 x = domain_.wrap(centre);
     for (const Level& level : levels_) {
       if (!(level.max_radius > 0.0)) continue;  // nothing added at this level
