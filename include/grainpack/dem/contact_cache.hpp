@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "grainpack/contact/broadphase.hpp"
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/dem/contact_laws.hpp"
 #include "grainpack/shapes/concepts.hpp"

@@ -23,6 +23,8 @@
 #include "grainpack/dem/step_errors.hpp"
 #include "grainpack/dem/walls.hpp"
 #include "grainpack/dem/world_def.hpp"
+#include "grainpack/shapes/pose.hpp"
+#include "grainpack/shapes/sphere.hpp"
 
 namespace grainpack::detail {
 

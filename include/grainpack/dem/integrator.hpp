@@ -12,22 +12,12 @@
 
 #include <Eigen/Geometry>
 
-#include "grainpack/contact/broadphase.hpp"
 #include "grainpack/dem/particle_set.hpp"
 #include "grainpack/dem/rigid_body.hpp"
 #include "grainpack/dem/step_errors.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
 
 namespace grainpack::detail {
-
-/// x moved by whole periods into [lower, upper) along each periodic axis of `domain`.
-inline void wrap_periodic(const BroadphaseDomain& domain, Vec3& x) {
-  for (int a = 0; a < 3; ++a) {
-    if (!domain.periodic[a]) continue;
-    const double lo = domain.lower[a];
-    const double period = domain.upper[a] - lo;
-    x[a] -= period * std::floor((x[a] - lo) / period);
-  }
-}
 
 /// The angular velocity of every particle from its angular momentum and orientation.
 template <class Set>
@@ -43,9 +33,9 @@ void update_angular_velocity(Set& set) {
 /// its `reference` position (the candidate pairs must be rebuilt).
 template <class Set>
 [[gnu::flatten]] bool kick_and_drift(Set& set, std::size_t begin, std::size_t end, double h, double dt,
-                                     double half_skin, const BroadphaseDomain& domain,
+                                     double half_skin, const PeriodicDomain& domain,
                                      const std::vector<Vec3>& reference) {
-  const bool periodic = domain.periodic[0] || domain.periodic[1] || domain.periodic[2];
+  const bool periodic = domain.any_periodic();
   bool moved_far = false;
   for (std::size_t i = begin; i < end; ++i) {
     set.velocity[i] += set.force[i] * (set.inverse_mass[i] * h);
@@ -64,7 +54,7 @@ template <class Set>
     }
     Vec3 moved;
     if (periodic) {
-      wrap_periodic(domain, set.position[i]);
+      set.position[i] = domain.wrap(set.position[i]);
       moved = domain.nearest_image(reference[i], set.position[i]) - reference[i];
     } else {
       moved = set.position[i] - reference[i];

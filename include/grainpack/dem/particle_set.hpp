@@ -13,10 +13,10 @@
 
 #include <Eigen/Geometry>
 
-#include "grainpack/contact/contact.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/dem/rigid_body.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/shapes/pose.hpp"
 
 namespace grainpack {
 

@@ -24,8 +24,6 @@
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/contact/plane.hpp"
 #include "grainpack/detail/validate.hpp"
-#include "grainpack/dem/world_def.hpp"
-#include "grainpack/executor.hpp"
 #include "grainpack/dem/contact_cache.hpp"
 #include "grainpack/dem/contact_laws.hpp"
 #include "grainpack/dem/forces.hpp"
@@ -35,7 +33,12 @@
 #include "grainpack/dem/rigid_body.hpp"
 #include "grainpack/dem/step_errors.hpp"
 #include "grainpack/dem/walls.hpp"
+#include "grainpack/dem/world_def.hpp"
+#include "grainpack/executor.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
+#include "grainpack/shapes/pose.hpp"
+#include "grainpack/shapes/sphere.hpp"
 
 namespace grainpack {
 
@@ -367,7 +370,7 @@ class World {
     for_each_type([&](auto type) {
       for (double r : std::get<type()>(sets_).bounding_radius) largest = std::max(largest, r);
     });
-    BroadphaseDomain domain = def_.domain;
+    PeriodicDomain domain = def_.domain;
     for (int a = 0; a < 3; ++a) {
       domain.lower[a] = centre[a] + scale[a] * (domain.lower[a] - centre[a]);
       domain.upper[a] = centre[a] + scale[a] * (domain.upper[a] - centre[a]);
@@ -685,7 +688,7 @@ class World {
     for_each_type([&](auto type) {
       auto& set = std::get<type()>(sets_);
       for (std::size_t i = 0; i < set.size(); ++i) {
-        detail::wrap_periodic(def_.domain, set.position[i]);
+        set.position[i] = def_.domain.wrap(set.position[i]);
         centres_.push_back(set.position[i]);
         radii_.push_back(set.bounding_radius[i] * inflate);
         flat_.push_back({static_cast<std::uint32_t>(type()), static_cast<std::uint32_t>(i)});
@@ -764,7 +767,7 @@ class World {
     sums_valid_ = false;
     detail::FirstFailure failure;
     std::atomic<std::size_t> failures{0};
-    const detail::StepContext context{def_, laws_, time_step_, this_step, any_periodic()};
+    const detail::StepContext context{def_, laws_, time_step_, this_step, def_.domain.any_periodic()};
     for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(context, failure, failures); });
     narrowphase_failures_ += failures.load(std::memory_order_relaxed);
     failure.rethrow();
@@ -796,9 +799,6 @@ class World {
     sums_valid_ = true;
   }
 
-  bool any_periodic() const {
-    return def_.domain.periodic[0] || def_.domain.periodic[1] || def_.domain.periodic[2];
-  }
 
   /// The contacts of the pairs of types TA <= TB, on every thread.
   template <std::size_t TA, std::size_t TB>

@@ -6,11 +6,11 @@
 
 #include <cmath>
 
-#include "grainpack/contact/broadphase.hpp"
 #include "grainpack/contact/ccd.hpp"  // NarrowphaseSettings
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/executor.hpp"
 #include "grainpack/shapes/concepts.hpp"
+#include "grainpack/shapes/periodic_domain.hpp"
 
 namespace grainpack {
 
@@ -39,7 +39,7 @@ struct WorldDef {
   /// Periodic axes and their period [lower, upper); non-periodic axes are unbounded (add walls).
   /// Along a periodic axis the period must exceed 4 (1 + neighbor_skin) x the largest bounding
   /// radius, so that a pair touches through one image only.
-  BroadphaseDomain domain{};
+  PeriodicDomain domain{};
   /// Verlet skin as a fraction of each particle's bounding radius: candidate pairs are rebuilt
   /// only when a particle has moved more than half of it.
   double neighbor_skin = 0.2;
