@@ -6,6 +6,8 @@ foreach(source IN LISTS grainpack_benchmarks)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE grainpack::grainpack grainpack_dev_options benchmark::benchmark_main)
 endforeach()
+# The host shapes of the tests (a superball with a support function only) for the host rows.
+target_include_directories(bench_narrowphase PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # FCL and Bullet side by side with collide(), on the same pairs as bench_narrowphase (needs
 # libfcl-dev and libbullet-dev).

@@ -16,12 +16,19 @@
 // Mixed pairs (ellipsoid against a polyhedron): the exact enumeration against libccd EPA at
 // 1e-12 L^2; their truth is the exact path, checked against a long-double reference in
 // tests/contact/test_ellipsoid_polytope.cpp.
+// Host pairs (a superball |x|^4 + |y|^4 + |z|^4 <= r^4 known only by its support function,
+// against itself, an ellipsoid and a truncated tetrahedron): the certified path
+// (contact/epa.hpp) at its default tolerance (1e-10 L) against libccd EPA at 1e-12 L^2; their
+// truth is the certified path at 1e-13 L, checked against a long-double reference in
+// tests/contact/test_generic_contact.cpp.
 // Counters: err_max / err_med = relative depth error, ang_max = normal error (degrees),
 // wrong = fraction with wrong status (overlap vs not) or failed.
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -33,6 +40,7 @@
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 #include "narrowphase_pairs.hpp"
+#include "support/test_shapes.hpp"
 
 using namespace grainpack;
 using namespace grainpack_bench;
@@ -137,6 +145,39 @@ void register_pair(const std::string& name, const A& a, const B& b) {
   }
 }
 
+/// A host pair: the certified path against libccd EPA at 1e-12 L^2 (both through collide()),
+/// on pairs whose truth is the certified path at 1e-13 L.
+template <Shape A, Shape B>
+void register_host(const std::string& name, const A& a, const B& b) {
+  const NarrowphaseSettings truth{.method = NarrowphaseMethod::certified, .certified_tolerance = 1e-13,
+                                  .certified_max_calls = 4000};
+  for (int state = 0; state < state_count; ++state) {
+    auto pairs = std::make_shared<std::vector<PosedPair>>(make_pairs(a, b, state, truth));
+    for (const NarrowphaseMethod method : {NarrowphaseMethod::certified, NarrowphaseMethod::gjk_epa}) {
+      const std::string label = name + "/" + state_name[state] + "/" +
+                                (method == NarrowphaseMethod::certified ? "certified_1e-10" : "epa_1e-12");
+      benchmark::RegisterBenchmark(label.c_str(), [a, b, pairs, method](benchmark::State& st) {
+        const NarrowphaseSettings settings{.method = method};
+        Accuracy accuracy;
+        for (const PosedPair& p : *pairs) accuracy.add(collide(a, p.a, b, p.b, settings), p);
+        std::size_t i = 0;
+        for (auto _ : st) {
+          const PosedPair& p = (*pairs)[i];
+          benchmark::DoNotOptimize(collide(a, p.a, b, p.b, settings));
+          i = (i + 1) % pairs->size();
+        }
+        accuracy.set_counters(st);
+      })->Unit(benchmark::kNanosecond)->MinTime(0.05);
+    }
+  }
+}
+
+/// Superball (exponent 4) of volume-equivalent diameter 1: V = 8 Gamma(5/4)^3 / Gamma(7/4) r^3.
+grainpack_test::Superball equivalent_superball() {
+  const double unit_volume = 8.0 * std::pow(std::tgamma(1.25), 3) / std::tgamma(1.75);
+  return {std::cbrt(std::numbers::pi / 6.0 / unit_volume)};
+}
+
 const int registered = [] {
   register_shape("sphere", Sphere(0.5));
   register_shape("tetrahedron", equivalent(make_polyhedron(PolyhedronKind::tetrahedron)));
@@ -159,6 +200,10 @@ const int registered = [] {
   register_pair("ellipsoid_heptahedron_2", gravel, equivalent(make_polyhedron(PolyhedronKind::heptahedron_2)));
   register_pair("needle_cube", equivalent_ellipsoid(1e-3, 1e-3), equivalent(make_polyhedron(PolyhedronKind::hexahedron_1)));
   register_pair("disc_tetrahedron", equivalent_ellipsoid(0.9, 1e-4), equivalent(make_polyhedron(PolyhedronKind::tetrahedron)));
+  const grainpack_test::Superball superball = equivalent_superball();
+  register_host("superball", superball, superball);
+  register_host("superball_ellipsoid", superball, gravel);
+  register_host("superball_truncated_tetrahedron", superball, equivalent(make_polyhedron(PolyhedronKind::octahedron_2)));
   return 0;
 }();
 

@@ -61,8 +61,10 @@ double true_gap(const A& a, const grainpack::Pose& pa, const B& b, const grainpa
 
 /// pair_count pairs of `a` and `b` in the given state: 0 separated (gap 0.1), 1 touch (depth
 /// 0.01), 2 overlap (depth 0.1); seeded by the state alone, so every program gets the same pairs.
+/// `truth` selects the path that serves as ground truth (the default: the exact paths).
 template <grainpack::Shape A, grainpack::Shape B>
-std::vector<PosedPair> make_pairs(const A& a, const B& b_shape, int state) {
+std::vector<PosedPair> make_pairs(const A& a, const B& b_shape, int state,
+                                  const grainpack::NarrowphaseSettings& truth = {}) {
   using grainpack::Contact;
   using grainpack::ContactStatus;
   using grainpack::Pose;
@@ -77,7 +79,7 @@ std::vector<PosedPair> make_pairs(const A& a, const B& b_shape, int state) {
     const auto depth_at = [&](double t) {
       Pose b = p.b;
       b.position = t * u;
-      const Contact c = grainpack::collide(a, p.a, b_shape, b);  // exact path
+      const Contact c = grainpack::collide(a, p.a, b_shape, b, truth);
       return c.status == ContactStatus::overlap ? c.depth : 0.0;
     };
     double lo = 0.0, hi = a.bounding_radius() + b_shape.bounding_radius();
@@ -107,10 +109,10 @@ std::vector<PosedPair> make_pairs(const A& a, const B& b_shape, int state) {
       target_t = 0.5 * (l + h);
     }
     p.b.position = target_t * u;
-    const Contact truth = grainpack::collide(a, p.a, b_shape, p.b);
-    p.overlap = truth.status == ContactStatus::overlap;
-    p.depth = truth.depth;
-    p.normal = truth.normal;
+    const Contact answer = grainpack::collide(a, p.a, b_shape, p.b, truth);
+    p.overlap = answer.status == ContactStatus::overlap;
+    p.depth = answer.depth;
+    p.normal = answer.normal;
     pairs.push_back(p);
   }
   return pairs;

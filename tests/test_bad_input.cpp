@@ -332,7 +332,7 @@ const std::vector<Row>& rows() {
       {"World(WorldDef)", "local_damping = 1", "WorldDef: local_damping = 1 is invalid; allowed: [0, 0.999]", [] { World<Sphere>(WorldDef{.local_damping = 1.0}); }},
       {"World(WorldDef)", "contact_law = 7", "WorldDef: contact_law = 7 is invalid; allowed: hertz_mindlin or linear_spring_dashpot", [] { World<Sphere>(WorldDef{.contact_law = static_cast<ContactLawKind>(7)}); }},
       {"World(WorldDef)", "narrowphase.epa_tolerance = 0", "WorldDef: narrowphase.epa_tolerance = 0 is invalid", [] { World<Sphere>(WorldDef{.narrowphase = {.epa_tolerance = 0.0}}); }},
-      {"World(WorldDef)", "narrowphase.method = 9", "WorldDef: narrowphase.method = 9 is invalid; allowed: automatic, gjk_epa or mpr", [] { World<Sphere>(WorldDef{.narrowphase = {.method = static_cast<NarrowphaseMethod>(9)}}); }},
+      {"World(WorldDef)", "narrowphase.method = 9", "WorldDef: narrowphase.method = 9 is invalid; allowed: automatic, gjk_epa, mpr or certified", [] { World<Sphere>(WorldDef{.narrowphase = {.method = static_cast<NarrowphaseMethod>(9)}}); }},
       {"World(WorldDef)", "periodic upper = inf", "WorldDef: periodic domain bound", [] { WorldDef d; d.domain.periodic[0] = true; d.domain.upper.x() = inf; World<Sphere>{d}; }},
       {"World(WorldDef)", "neighbor_skin = 0", "WorldDef: neighbor_skin = 0 is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.neighbor_skin = 0.0}); }},
       {"World(WorldDef)", "max_overlap = -0.1", "WorldDef: max_overlap = -0.1 is invalid; allowed: finite and > 0", [] { World<Sphere>(WorldDef{.max_overlap = -0.1}); }},
@@ -493,6 +493,9 @@ TEST_CASE("Bad input: collide never throws and stays finite with bad settings", 
       {.method = NarrowphaseMethod::gjk_epa, .max_support_calls = 0},
       {.method = static_cast<NarrowphaseMethod>(9)},
       {.dist_tolerance = not_a_number, .gjk_max_iterations = 0},
+      {.method = NarrowphaseMethod::certified, .certified_tolerance = not_a_number},
+      {.method = NarrowphaseMethod::certified, .certified_tolerance = -1.0},
+      {.method = NarrowphaseMethod::certified, .certified_max_calls = 0},
   };
   for (std::size_t i = 0; i < settings.size(); ++i) {
     INFO("settings row " << i);

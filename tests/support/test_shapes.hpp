@@ -95,6 +95,50 @@ struct HostEllipsoid {
 };
 static_assert(grainpack::Shape<HostEllipsoid>);
 
+/// A superball |x|^4 + |y|^4 + |z|^4 <= r^4, known by its support mapping only: smooth and
+/// strictly convex, but flat to third order at its six face centres (the support point moves like
+/// the cube root of the direction there) and nearly edged between them.
+/// Support (Lagrange, 1/p + 1/q = 1, q = 4/3): s_i = r sign(d_i) |d_i|^(1/3) / (sum |d_j|^(4/3))^(1/4).
+/// Volume and inertia by Dirichlet's integral, int prod |x_i|^(a_i - 1) over the unit p-ball =
+/// 8 prod Gamma(a_i / p) / (p^3 Gamma(1 + sum a_i / p)).
+struct Superball {
+  double radius;
+
+  Vec3 support(const Vec3& d) const {
+    const double scale = d.cwiseAbs().maxCoeff();  // no overflow or underflow in the powers
+    if (!(scale > 0.0)) return Vec3::Zero();
+    const Vec3 u = d / scale;
+    const Vec3 c(std::cbrt(u.x()), std::cbrt(u.y()), std::cbrt(u.z()));
+    const double sum = u.cwiseProduct(c).sum();  // sum |u_i|^(4/3) >= 1
+    return c * (radius / std::sqrt(std::sqrt(sum)));
+  }
+  double volume() const {
+    return 8.0 * std::pow(std::tgamma(1.25), 3) / std::tgamma(1.75) * radius * radius * radius;
+  }
+  /// By quadrature over directions (dA = rho^2 |w^3| / |w|_4^4 dw with rho = r / |w|_4), to about
+  /// 1e-4: not used by the narrowphase.
+  double surface_area() const {
+    const int n = 20000;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z), phi = 2.399963229728653 * i;
+      const Vec3 w(r * std::cos(phi), r * std::sin(phi), z);
+      const Vec3 w2 = w.cwiseProduct(w);
+      const double p4 = w2.squaredNorm();
+      const double rho = radius / std::sqrt(std::sqrt(p4));
+      sum += rho * rho * w2.cwiseProduct(w).cwiseAbs().norm() / p4;
+    }
+    return 4.0 * std::numbers::pi * sum / n;
+  }
+  Mat3 unit_density_inertia() const {
+    const double r5 = std::pow(radius, 5);
+    const double x2 = 8.0 * std::tgamma(0.75) * std::pow(std::tgamma(0.25), 2) / (64.0 * std::tgamma(2.25)) * r5;
+    return Mat3::Identity() * (2.0 * x2);
+  }
+  double bounding_radius() const { return radius * std::sqrt(std::sqrt(3.0)); }  // the corners
+};
+static_assert(grainpack::Shape<Superball>);
+
 /// Any support map turned by a rotation R (body -> rotated frame); a Shape if S is one.
 template <grainpack::SupportMap S>
 struct Rotated {

@@ -21,10 +21,12 @@ static_assert(std::is_same_v<ccd_real_t, double>,
 namespace grainpack {
 
 /// Which algorithm answers a narrowphase query. `automatic` takes the exact special path for the
-/// pair when one exists and libccd GJK/EPA otherwise; `gjk_epa` and `mpr` force libccd (for
-/// measurement and comparison). MPR's depth is measured along the centre line, so it is not the
-/// minimum translation distance (up to 45% off on polytopes: narrowphase_findings.md).
-enum class NarrowphaseMethod { automatic, gjk_epa, mpr };
+/// pair when one exists, grainpack's certified GJK/EPA (contact/epa.hpp) for a host's own shapes,
+/// and libccd GJK/EPA for polytopes beyond the separating-axis limits; `gjk_epa` and `mpr` force
+/// libccd, `certified` forces the certified path (for measurement and comparison). MPR's depth
+/// is measured along the centre line, so it is not the minimum translation distance (up to 45%
+/// off on polytopes: narrowphase_findings.md).
+enum class NarrowphaseMethod { automatic, gjk_epa, mpr, certified };
 
 /// Knobs of the narrowphase, as an aggregate with defaults.
 ///
@@ -43,6 +45,12 @@ struct NarrowphaseSettings {
   /// EPA's cost grows with the square of its iterations (a linear nearest-face search), so this
   /// also bounds the time: about 0.5 ms at the cap (EPA on spheres reaches it).
   unsigned max_support_calls = 1000;
+  /// Certified path: the largest accepted bracket on the depth (upper - lower bound) / L. Below
+  /// 1e-12 the bound's own rounding (about 1e-15 L) starts to cost support calls for nothing.
+  double certified_tolerance = 1e-10;
+  /// Certified path: support calls of the pair (each calls both shapes) before it gives up
+  /// with status failed.
+  unsigned certified_max_calls = 400;
 };
 
 namespace detail {

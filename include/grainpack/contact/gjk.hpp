@@ -24,6 +24,10 @@ struct GjkDistance {
   /// A proven lower bound of the distance (the best v . w / |v|): with `distance` it brackets the
   /// answer also when the iteration cap was reached (curved shapes converge only linearly).
   double lower_bound = 0.0;
+  /// The last simplex (points of the set): with `inside` from a tetrahedron, one that holds the
+  /// origin, where EPA starts.
+  std::array<Vec3, 4> simplex{};
+  int simplex_size = 0;
 };
 
 /// Closest point of the simplex w[0..count) to the origin; keeps only its supporting vertices.
@@ -157,8 +161,8 @@ GjkDistance gjk_origin_distance(const SupportFunction& support, const Vec3& star
                                 double inside_tolerance, double relative_tolerance,
                                 double give_up_beyond, int max_iterations) {
   GjkDistance out;
-  std::array<Vec3, 4> w;
-  int count = 0;
+  std::array<Vec3, 4>& w = out.simplex;
+  int& count = out.simplex_size;
   Vec3 v = start;
   double v2 = v.squaredNorm();
   const double inside2 = inside_tolerance * inside_tolerance;

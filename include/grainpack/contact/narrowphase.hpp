@@ -14,6 +14,7 @@
 #include "grainpack/contact/ccd.hpp"
 #include "grainpack/contact/contact.hpp"
 #include "grainpack/contact/ellipsoid_pair.hpp"
+#include "grainpack/contact/epa.hpp"
 #include "grainpack/contact/gjk.hpp"
 #include "grainpack/contact/ellipsoid_polytope.hpp"
 #include "grainpack/contact/plane.hpp"
@@ -147,12 +148,45 @@ Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bo
   return contact;
 }
 
+/// The certified path for any two support maps (contact/epa.hpp), in A's frame scaled by L:
+/// GJK proves separation; otherwise EPA brackets the depth and Newton places the normal, and
+/// the answer stands only when the bracket is below `certified_tolerance` L. Status failed (the
+/// depth then an upper bound, never NaN) when it could not be shown within the support budget.
+template <SupportMap A, SupportMap B>
+Contact certified_collide(const A& a, const Mat3& ra, const Vec3& pa, const B& b, const Mat3& rb,
+                          const Vec3& pb, double scale, const NarrowphaseSettings& settings) {
+  const double inv_scale = 1.0 / scale;
+  const Vec3 t = (pb - pa) * inv_scale;  // exact difference for nearby bodies far from the origin
+  const auto support = [&](const Vec3& u) {
+    const Vec3 sa = ra * Vec3(a.support(ra.transpose() * u));
+    const Vec3 sb = rb * Vec3(b.support(-(rb.transpose() * u)));
+    return Vec3((sa - sb) * inv_scale - t);
+  };
+  const double tolerance = settings.certified_tolerance;
+  // A separating plane ends GJK at once (give_up_beyond 0): a separated pair needs no distance.
+  const GjkDistance gjk = gjk_origin_distance(support, Vec3(-t), tolerance, 1e-12, 0.0, 64);
+  if (!gjk.inside && gjk.lower_bound > 0.0) return Contact{};
+  const CertifiedDepth r = certified_penetration(support, gjk, tolerance,
+                                                 static_cast<int>(settings.certified_max_calls));
+  Contact contact;
+  if (r.verdict == CertifiedDepth::Verdict::separated) return contact;
+  contact.status = r.verdict == CertifiedDepth::Verdict::overlap ? ContactStatus::overlap : ContactStatus::failed;
+  contact.depth = std::isfinite(r.upper) ? std::max(0.0, r.upper) * scale : 0.0;
+  contact.normal = r.normal;
+  contact.point = midpoint(world_support(a, ra, pa, r.normal), world_support(b, rb, pb, Vec3(-r.normal)));
+  return contact;
+}
+
 /// The libccd general path. Exact (1e-13) on polytopes; on curved host shapes EPA's polytope
 /// stops near 1e-6 of the size within the support-call budget (capsule: 1.2e-6 relative depth,
 /// 0.09 degrees on the normal; tests/shapes/test_shape_invariants.cpp).
 template <Shape A, Shape B>
 Contact general_collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
                         NarrowphaseMethod method, const NarrowphaseSettings& settings) {
+  if (method == NarrowphaseMethod::certified) {
+    return certified_collide(a, pa.orientation.toRotationMatrix(), pa.position, b,
+                             pb.orientation.toRotationMatrix(), pb.position, pair_scale(a, b), settings);
+  }
   return ccd_collide(a, pa.orientation.toRotationMatrix(), pa.position, b,
                      pb.orientation.toRotationMatrix(), pb.position, pair_scale(a, b),
                      method == NarrowphaseMethod::mpr ? NarrowphaseMethod::mpr
@@ -175,15 +209,17 @@ struct PairHint {
 /// one: sphere-sphere in closed form; two ellipsoids (types with `semi_axes()`), or an ellipsoid
 /// and a Sphere, by Newton on the support function; two Polytopes (up to 64 vertices and faces
 /// each) by separating axes; a Sphere and anything else by GJK distance minus the radius;
-/// (3) otherwise libccd GJK/EPA, which serves any host type meeting `Shape`. `method` = gjk_epa
-/// or mpr forces libccd after (1), for measurement.
+/// polytopes beyond the separating-axis limits by libccd GJK/EPA; (3) any other pair (a host
+/// type meeting `Shape`) by the certified GJK/EPA of contact/epa.hpp. `method` = gjk_epa or mpr
+/// forces libccd after (1), `certified` the certified path, for measurement.
 ///
 /// Result: status overlap with depth = minimum translation distance (> 0; MPR's is along the
 /// centre line instead), unit normal from A to B (moving B by depth * normal separates them) and
 /// a point midway between A's deepest point along the normal and B's against it (for two
 /// Polytopes: the centre of the contact patch, polytope_contact_point_local); or separated;
 /// or failed when a method did not converge (depth, normal and point then hold its best
-/// estimate, never NaN). Never throws; the exact paths never allocate (libccd's EPA does).
+/// estimate, never NaN). Never throws; the exact and certified paths never allocate (libccd's
+/// EPA does).
 ///
 /// `hint`, when given, is what collide() remembers about this pair between calls (a DEM keeps one
 /// per candidate pair): it makes separated polytope pairs cheaper and never changes the result.
@@ -222,7 +258,9 @@ Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
     if (handled) return contact;
     return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
   } else {
-    return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
+    // A host's own shape: the certified path, 1e-10 L where libccd's EPA reaches about 1e-4
+    // (bench_narrowphase, superball rows).
+    return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::certified, settings);
   }
 }
 

@@ -156,12 +156,15 @@ class World {
       detail::throw_invalid(where, "contact_law", static_cast<double>(law), "hertz_mindlin or linear_spring_dashpot");
     }
     const NarrowphaseSettings& np = def_.narrowphase;
-    if (static_cast<unsigned>(np.method) > static_cast<unsigned>(NarrowphaseMethod::mpr)) {
-      detail::throw_invalid(where, "narrowphase.method", static_cast<double>(np.method), "automatic, gjk_epa or mpr");
+    if (static_cast<unsigned>(np.method) > static_cast<unsigned>(NarrowphaseMethod::certified)) {
+      detail::throw_invalid(where, "narrowphase.method", static_cast<double>(np.method),
+                            "automatic, gjk_epa, mpr or certified");
     }
     detail::require_positive(where, "narrowphase.epa_tolerance", np.epa_tolerance);
     detail::require_positive(where, "narrowphase.mpr_tolerance", np.mpr_tolerance);
     detail::require_positive(where, "narrowphase.dist_tolerance", np.dist_tolerance);
+    detail::require_positive(where, "narrowphase.certified_tolerance", np.certified_tolerance);
+    if (np.certified_max_calls == 0) detail::throw_invalid(where, "narrowphase.certified_max_calls", 0.0, ">= 1");
     if (np.gjk_max_iterations == 0) detail::throw_invalid(where, "narrowphase.gjk_max_iterations", 0.0, ">= 1");
     if (np.max_support_calls < 2) {
       detail::throw_invalid(where, "narrowphase.max_support_calls", static_cast<double>(np.max_support_calls), ">= 2");
