@@ -91,11 +91,12 @@ TEST_CASE("World: gravel among crushed rock pours with every contact resolved", 
 }
 
 TEST_CASE("World: a contact the narrowphase could not resolve stops the step, never applied", "[dem]") {
-  // Two host capsules (libccd's path) crossing deeply, with a support-call budget of 6 that
-  // leaves EPA's bracket far wider than its answer in both argument orders: the step throws
-  // naming the pair, and the bodies have not moved.
+  // Two host capsules (the certified path) crossing deeply, with a support-call budget of 6
+  // that leaves EPA's bracket far wider than the tolerance in both argument orders: the step
+  // throws naming the pair, and the bodies have not moved.
   WorldDef def{.gravity = Vec3::Zero(), .max_overlap = 2.0};  // the crossing is deep on purpose
   def.narrowphase.max_support_calls = 6;
+  def.narrowphase.certified_max_calls = 6;
   World<grainpack_test::Capsule> world(def, {Material{}});
   const grainpack_test::Capsule capsule{2e-3, 1e-3};
   world.add(capsule, Pose{Vec3::Zero()});
@@ -111,7 +112,7 @@ TEST_CASE("World: a contact the narrowphase could not resolve stops the step, ne
   }
   CHECK(world.narrowphase_failures() >= 1);
   CHECK(world.pose(1).position == before.position);
-  // The same pair with the default budget is resolved (EPA's bracket within 2% of its depth).
+  // The same pair with the default budget is resolved (the bracket within 1e-10 L).
   World<grainpack_test::Capsule> resolved(WorldDef{.gravity = Vec3::Zero(), .max_overlap = 2.0}, {Material{}});
   resolved.add(capsule, Pose{Vec3::Zero()});
   resolved.add(capsule, before);

@@ -435,8 +435,10 @@ CertifiedDepth certified_penetration(const Support& support, const GjkDistance& 
     if (!hull.start({a, b, c, candidates[static_cast<std::size_t>(pick[3])]})) return out;  // D is flat
     for (int i = 0; i < count; ++i) {
       if (i == pick[0] || i == pick[1] || i == pick[2] || i == pick[3]) continue;
+      // A point that cannot be added (coplanar with a face: coaxial capsules give four such)
+      // is skipped; add() leaves the hull as it was, and EPA's own steps enclose the origin.
       const int f = hull.face_seeing(candidates[static_cast<std::size_t>(i)]);
-      if (f >= 0 && !hull.add(candidates[static_cast<std::size_t>(i)], f)) return out;
+      if (f >= 0) hull.add(candidates[static_cast<std::size_t>(i)], f);
     }
   }
 

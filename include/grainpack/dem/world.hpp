@@ -1077,7 +1077,8 @@ class World {
         "World::step: the contact of particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
         " at step " + std::to_string(this_step) +
         " could not be resolved in either argument order (the general GJK/EPA path did not converge); "
-        "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls or a "
+        "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls (libccd) "
+        "or certified_max_calls (host shapes), or a "
         "smaller time step");
   }
   [[noreturn, gnu::noinline, gnu::cold]] void wall_overlap_blow_up(std::size_t this_step, std::size_t id,
