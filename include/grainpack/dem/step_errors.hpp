@@ -40,8 +40,8 @@ namespace grainpack::detail {
       "World::step: the contact of particles " + std::to_string(id_a) + " and " + std::to_string(id_b) +
       " at step " + std::to_string(step) +
       " could not be resolved in either argument order (the general GJK/EPA path did not converge); "
-      "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls or a "
-      "smaller time step");
+      "it is not applied as an overlap. Try a larger WorldDef::narrowphase.max_support_calls (libccd) "
+      "or certified_max_calls (host shapes), or a smaller time step");
 }
 
 [[noreturn, gnu::noinline, gnu::cold]] inline void wall_overlap_blow_up(std::size_t step, std::size_t id,
