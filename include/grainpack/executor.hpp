@@ -36,7 +36,9 @@ inline unsigned resolve_thread_count(unsigned requested) {
 }
 
 /// A fork-join pool of `threads - 1` workers; the calling thread works too. One loop at a time:
-/// run() is called from one thread (the owner), as a World steps from one thread.
+/// run() is called from one thread (the owner), as a World steps from one thread. Between loops
+/// a worker spins briefly (yielding) before it sleeps: a DEM step runs a few loops a few
+/// hundred microseconds apart, and a wake-up from sleep costs tens of microseconds.
 class ThreadPool {
  public:
   explicit ThreadPool(unsigned threads) : threads_(std::max(1u, threads)) {
@@ -48,7 +50,7 @@ class ThreadPool {
   ~ThreadPool() {
     {
       std::lock_guard lock(mutex_);
-      stopping_ = true;
+      stopping_.store(true, std::memory_order_release);
     }
     wake_.notify_all();
     for (auto& w : workers_) w.join();
@@ -63,19 +65,20 @@ class ThreadPool {
       for (std::size_t c = 0; c < chunk_count; ++c) run_chunk(c);
       return;
     }
+    job_ = &run_chunk;
+    chunk_count_ = chunk_count;
+    next_.store(0, std::memory_order_relaxed);
+    busy_.store(static_cast<unsigned>(workers_.size()), std::memory_order_relaxed);
     {
-      std::lock_guard lock(mutex_);
-      job_ = &run_chunk;
-      chunk_count_ = chunk_count;
-      next_.store(0, std::memory_order_relaxed);
-      busy_ = static_cast<unsigned>(workers_.size());
-      ++generation_;
+      std::lock_guard lock(mutex_);  // a worker about to sleep sees the new generation
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     claim_chunks(run_chunk, chunk_count);
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [&] { return busy_ == 0; });
-    job_ = nullptr;
+    if (!spin_until([&] { return busy_.load(std::memory_order_acquire) == 0; })) {
+      std::unique_lock lock(mutex_);
+      done_.wait(lock, [&] { return busy_.load(std::memory_order_acquire) == 0; });
+    }
   }
 
   /// This pool as a ParallelFor (the pool must outlive its use).
@@ -84,6 +87,16 @@ class ThreadPool {
   }
 
  private:
+  /// Polls `ready` for a while, pausing then yielding; false if it never became true.
+  template <class Ready>
+  static bool spin_until(Ready&& ready) {
+    for (int round = 0; round < 4096; ++round) {
+      if (ready()) return true;
+      if (round >= 64) std::this_thread::yield();  // oversubscribed: let the others run
+    }
+    return ready();
+  }
+
   void claim_chunks(const std::function<void(std::size_t)>& run_chunk, std::size_t count) {
     for (;;) {
       const std::size_t c = next_.fetch_add(1, std::memory_order_relaxed);
@@ -95,20 +108,19 @@ class ThreadPool {
   void work() {
     std::size_t seen = 0;
     for (;;) {
-      const std::function<void(std::size_t)>* job;
-      std::size_t count;
-      {
+      const auto published = [&] {
+        return stopping_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen;
+      };
+      if (!spin_until(published)) {
         std::unique_lock lock(mutex_);
-        wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-        if (stopping_) return;
-        seen = generation_;
-        job = job_;
-        count = chunk_count_;
+        wake_.wait(lock, published);
       }
-      claim_chunks(*job, count);
-      {
-        std::lock_guard lock(mutex_);
-        if (--busy_ == 0) done_.notify_one();
+      if (stopping_.load(std::memory_order_acquire)) return;
+      seen = generation_.load(std::memory_order_acquire);
+      claim_chunks(*job_, chunk_count_);
+      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard lock(mutex_);  // the owner may be about to wait
+        done_.notify_one();
       }
     }
   }
@@ -117,12 +129,13 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
+  // Written by the owner before the generation is published (release), read after (acquire).
   const std::function<void(std::size_t)>* job_ = nullptr;
   std::size_t chunk_count_ = 0;
   std::atomic<std::size_t> next_{0};
-  unsigned busy_ = 0;
-  std::size_t generation_ = 0;
-  bool stopping_ = false;
+  std::atomic<unsigned> busy_{0};
+  std::atomic<std::size_t> generation_{0};
+  std::atomic<bool> stopping_{false};
 };
 
 namespace detail {

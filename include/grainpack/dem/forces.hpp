@@ -175,13 +175,13 @@ template <class SetA, class SetB>
 
 inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
-/// Particle i of `set` (shape type `type` of the cache): its force and torque from gravity, its
-/// pairs' records in incidence order, its walls and the local damping.
+/// Gravity on particle i of `set` plus its pair forces and torques, summed from its pairs'
+/// records in incidence order (shape type `type` of the cache): the threaded path.
 template <class Set, std::size_t types>
-[[gnu::flatten]] void body_force(const StepContext& s, Set& set, std::size_t i, std::size_t type,
-                                 ContactCache<types>& cache, const std::vector<Wall>& walls) {
-  Vec3 force = s.def.gravity / set.inverse_mass[i];
-  Vec3 torque = Vec3::Zero();
+[[gnu::flatten]] void gather_pair_forces(const StepContext& s, const Set& set, std::size_t i, std::size_t type,
+                                         const ContactCache<types>& cache, Vec3& force, Vec3& torque) {
+  force = s.def.gravity / set.inverse_mass[i];
+  torque = Vec3::Zero();
   const auto& offsets = cache.incidence_offsets[type];
   const Incidence* at = cache.incidence[type].data();
   for (std::uint32_t n = offsets[i], end = offsets[i + 1]; n < end; ++n) {
@@ -196,6 +196,25 @@ template <class Set, std::size_t types>
       torque -= o.torque_a;
     }
   }
+}
+
+/// The serial path's equivalent of gather_pair_forces: a touching pair's record added to its
+/// two particles at once, in list order, which is each particle's incidence order.
+template <class SetA, class SetB>
+[[gnu::always_inline]] inline void add_pair_record(SetA& a, SetB& b, const PairState& e, const PairOutput& o) {
+  if (!e.touching) return;
+  a.force[e.a] -= o.force;
+  a.torque[e.a] -= o.torque_a;
+  b.force[e.b] += o.force;
+  b.torque[e.b] += o.torque_b;
+}
+
+/// Particle i of `set`: its wall contacts and the local damping added to `force` and `torque`
+/// (gravity and its pairs), and the result stored as the particle's force and torque.
+template <class Set, std::size_t types>
+[[gnu::flatten]] void finish_body_force(const StepContext& s, Set& set, std::size_t i, std::size_t type,
+                                        ContactCache<types>& cache, const std::vector<Wall>& walls, Vec3 force,
+                                        Vec3 torque) {
   const std::size_t wall_count = walls.size();
   WallState* states = cache.walls[type].data() + i * wall_count;
   for (std::size_t w = 0; w < wall_count; ++w) {

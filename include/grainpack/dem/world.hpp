@@ -759,8 +759,9 @@ class World {
   /// One force evaluation, in two passes that each run on every thread: (1) every candidate
   /// pair computes its contact into its own record; (2) every particle sums gravity, its pairs
   /// (in incidence order) and its walls, applies the local damping and, with `kick`, takes the
-  /// second half kick of the step. The sums run in the order the serial loop added them, so the
-  /// forces are bit for bit those of one thread. An error is the one the serial loop would
+  /// second half kick of the step. On one thread the pairs add their records to their particles
+  /// in pass (1) instead, which saves the gather's memory traffic: each particle's sum runs in
+  /// the same order either way, so the forces are the same bits on any thread count. An error is the one the serial loop would
   /// have met first: pairs in list order, then wall contacts, then the kicks, by particle id
   /// order within each.
   void compute_forces(std::size_t this_step, bool kick) {
@@ -768,6 +769,15 @@ class World {
     detail::FirstFailure failure;
     std::atomic<std::size_t> failures{0};
     const detail::StepContext context{def_, laws_, time_step_, this_step, def_.domain.any_periodic()};
+    if (executor_.serial()) {  // one thread: the pairs add their forces as they go (add_pair_record)
+      for_each_type([&](auto type) {
+        auto& set = std::get<type()>(sets_);
+        for (std::size_t i = 0; i < set.size(); ++i) {
+          set.force[i] = def_.gravity / set.inverse_mass[i];
+          set.torque[i].setZero();
+        }
+      });
+    }
     for_each_type_pair([&](auto ta, auto tb) { pair_forces<ta(), tb()>(context, failure, failures); });
     narrowphase_failures_ += failures.load(std::memory_order_relaxed);
     failure.rethrow();
@@ -805,11 +815,14 @@ class World {
   void pair_forces(const detail::StepContext& context, detail::FirstFailure& failure,
                    std::atomic<std::size_t>& failures) {
     constexpr std::size_t list = TA * type_count + TB;
+    const bool serial = executor_.serial();
     executor_.for_range(cache_.pairs[list].size(), pair_grain, [&](std::size_t begin, std::size_t end) {
       std::size_t unconverged = 0;
       for (std::size_t p = begin; p < end; ++p) {
         try {
           pair_contact<TA, TB>(context, p, unconverged);
+          if (serial) detail::add_pair_record(std::get<TA>(sets_), std::get<TB>(sets_), cache_.pairs[list][p],
+                                              cache_.outputs[list][p]);
         } catch (...) {
           failure.record((list << 32) + p);
           break;  // the rest of the chunk comes later in the serial order
@@ -834,11 +847,14 @@ class World {
                    detail::FirstFailure& failure) {
     auto& set = std::get<T>(sets_);
     const double h = 0.5 * time_step_, dt = time_step_;
+    const bool serial = executor_.serial();
     executor_.for_range(set.size(), body_grain, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         std::size_t key = first + i;  // wall contacts before every kick, as in the serial loop
         try {
-          detail::body_force(context, set, i, T, cache_, walls_);
+          Vec3 force = set.force[i], torque = set.torque[i];  // serial: gravity and pairs already
+          if (!serial) detail::gather_pair_forces(context, set, i, T, cache_, force, torque);
+          detail::finish_body_force(context, set, i, T, cache_, walls_, force, torque);
           key += total;
           if (kick) detail::final_kick(set, i, h, dt, def_.max_step_displacement, context.step);
         } catch (...) {
