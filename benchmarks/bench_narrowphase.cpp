@@ -21,6 +21,10 @@
 // (contact/epa.hpp) at its default tolerance (1e-10 L) against libccd EPA at 1e-12 L^2; their
 // truth is the certified path at 1e-13 L, checked against a long-double reference in
 // tests/contact/test_generic_contact.cpp.
+// "exact_warm": the exact path with the pair hint a previous query left at a slightly moved
+// pose (B shifted by 1e-3 and turned by 1e-3 rad), as a candidate pair in a settling bed carries
+// it from step to step; each query starts from that hint (a copy), so every one is a first
+// warm query.
 // Counters: err_max / err_med = relative depth error, ang_max = normal error (degrees),
 // wrong = fraction with wrong status (overlap vs not) or failed.
 
@@ -98,6 +102,41 @@ Contact run(Variant v, const S& s, const Pose& pa, const Pose& pb) {
   return collide(s, pa, s, pb, settings);
 }
 
+/// For each pair, the hint left by a query at a slightly moved pose of B.
+template <Shape A, Shape B>
+std::vector<PairHint> warm_hints(const A& a, const B& b, const std::vector<PosedPair>& pairs) {
+  Rng rng(77);
+  std::vector<PairHint> hints(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    Pose moved = pairs[i].b;
+    moved.position += 1e-3 * random_unit_vector(rng);
+    moved.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(1e-3, random_unit_vector(rng))) * moved.orientation).normalized();
+    collide(a, pairs[i].a, b, moved, {}, &hints[i]);
+  }
+  return hints;
+}
+
+/// The exact path started from warm_hints.
+template <Shape A, Shape B>
+void register_warm(const std::string& label, const A& a, const B& b, std::shared_ptr<std::vector<PosedPair>> pairs) {
+  auto hints = std::make_shared<std::vector<PairHint>>(warm_hints(a, b, *pairs));
+  benchmark::RegisterBenchmark(label.c_str(), [a, b, pairs, hints](benchmark::State& st) {
+    Accuracy accuracy;
+    for (std::size_t i = 0; i < pairs->size(); ++i) {
+      PairHint hint = (*hints)[i];
+      accuracy.add(collide(a, (*pairs)[i].a, b, (*pairs)[i].b, {}, &hint), (*pairs)[i]);
+    }
+    std::size_t i = 0;
+    for (auto _ : st) {
+      const PosedPair& p = (*pairs)[i];
+      PairHint hint = (*hints)[i];
+      benchmark::DoNotOptimize(collide(a, p.a, b, p.b, {}, &hint));
+      i = (i + 1) % pairs->size();
+    }
+    accuracy.set_counters(st);
+  })->Unit(benchmark::kNanosecond)->MinTime(0.05);
+}
+
 template <Shape S>
 void register_shape(const std::string& name, const S& shape) {
   for (int state = 0; state < state_count; ++state) {
@@ -116,6 +155,7 @@ void register_shape(const std::string& name, const S& shape) {
         }
         accuracy.set_counters(st);
       })->Unit(benchmark::kNanosecond)->MinTime(0.05);
+      if (v == Variant::exact) register_warm(name + "/" + state_name[state] + "/exact_warm", shape, shape, pairs);
     }
   }
 }
@@ -141,6 +181,7 @@ void register_pair(const std::string& name, const A& a, const B& b) {
         }
         accuracy.set_counters(st);
       })->Unit(benchmark::kNanosecond)->MinTime(0.05);
+      if (v == Variant::exact) register_warm(name + "/" + state_name[state] + "/exact_warm", a, b, pairs);
     }
   }
 }

@@ -93,13 +93,13 @@ TEST_CASE("polytope SAT: exact against the convex hull of vertex differences", "
   CHECK(edge_edge > 3);  // the edge-edge axes are exercised, not only faces
 }
 
-TEST_CASE("collide: a pair hint changes no result and remembers face and edge separations", "[contact]") {
+TEST_CASE("collide: a pair hint changes no result and remembers separating and touching axes", "[contact]") {
   // Pairs drift in small steps through separation and contact, as candidate pairs do in a DEM;
   // every call with the hint must give the bits of the call without it.
   Rng rng(13);
   const ConvexPolyhedron shapes[] = {make_polyhedron(PolyhedronKind::tetrahedron), make_polyhedron(PolyhedronKind::hexahedron_1),
                                      make_polyhedron(PolyhedronKind::octahedron_1), random_octahedron(rng, 1.0)};
-  int face_a = 0, face_b = 0, edge_pair = 0, overlaps = 0;
+  int face_a = 0, face_b = 0, edge_pair = 0, overlaps = 0, touching_edge = 0;
   for (int sequence = 0; sequence < 240; ++sequence) {
     const ConvexPolyhedron& a = shapes[sequence % 4];
     const ConvexPolyhedron& b = shapes[(sequence / 4) % 4];
@@ -118,14 +118,15 @@ TEST_CASE("collide: a pair hint changes no result and remembers face and edge se
       CHECK(hinted.depth == plain.depth);
       CHECK(hinted.normal == plain.normal);
       CHECK(hinted.point == plain.point);
+      const int faces_a = static_cast<int>(a.faces().size()), faces_b = static_cast<int>(b.faces().size());
       if (plain.status == ContactStatus::overlap) {
         ++overlaps;
-        CHECK(hint.separating_axis == -1);
-      }
-      const int faces_a = static_cast<int>(a.faces().size()), faces_b = static_cast<int>(b.faces().size());
-      if (hint.separating_axis >= 0) {
-        if (hint.separating_axis < faces_a) ++face_a;
-        else if (hint.separating_axis < faces_a + faces_b) ++face_b;
+        // The remembered axis is the one of least overlap: its gap is the depth.
+        REQUIRE(hint.memo >= 0);
+        if (hint.memo >= faces_a + faces_b) ++touching_edge;
+      } else if (hint.memo >= 0) {
+        if (hint.memo < faces_a) ++face_a;
+        else if (hint.memo < faces_a + faces_b) ++face_b;
         else ++edge_pair;
       }
     }
@@ -135,6 +136,53 @@ TEST_CASE("collide: a pair hint changes no result and remembers face and edge se
   CHECK(face_a > 50);
   CHECK(face_b > 50);
   CHECK(edge_pair > 50);
+  CHECK(touching_edge > 10);
+}
+
+TEST_CASE("collide: polytope hints from a settling bed and from other pairs give the same bits", "[contact]") {
+  // A touching pair jiggles about a rest pose (a settled bed); its hint is carried from step to
+  // step, and a stale hint from another pair, or any number at all, must not change the answer.
+  Rng rng(29);
+  const ConvexPolyhedron shapes[] = {make_polyhedron(PolyhedronKind::tetrahedron), make_polyhedron(PolyhedronKind::hexahedron_1),
+                                     make_polyhedron(PolyhedronKind::octahedron_1), make_polyhedron(PolyhedronKind::heptahedron_2),
+                                     random_octahedron(rng, 1.0)};
+  int compared = 0, overlaps = 0;
+  for (int sequence = 0; sequence < 400; ++sequence) {
+    const ConvexPolyhedron& a = shapes[sequence % 5];
+    const ConvexPolyhedron& b = shapes[(sequence / 5) % 5];
+    Pose pa, pb;
+    pa.orientation = random_orientation(rng);
+    pb.orientation = random_orientation(rng);
+    const Vec3 u = random_unit_vector(rng);
+    // Bisect to the touching distance along u, then sit 1e-3 of the reach inside.
+    double lo = 0.0, hi = a.bounding_radius() + b.bounding_radius();
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      pb.position = mid * u;
+      (collide(a, pa, b, pb).status == ContactStatus::overlap ? lo : hi) = mid;
+    }
+    const Vec3 rest = (hi - 1e-3 * hi) * u;
+    const Eigen::Quaterniond rest_orientation = pb.orientation;
+    PairHint hint;
+    for (int step = 0; step < 30; ++step) {
+      pb.position = rest + random_unit_vector(rng) * (1e-4 * hi);
+      pb.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(1e-3, random_unit_vector(rng))) * rest_orientation).normalized();
+      const Contact plain = collide(a, pa, b, pb);
+      PairHint stale{static_cast<int>(rng() % 400)};
+      const Contact hinted = collide(a, pa, b, pb, {}, &hint);
+      const Contact stale_hinted = collide(a, pa, b, pb, {}, &stale);
+      for (const Contact* c : {&hinted, &stale_hinted}) {
+        REQUIRE(c->status == plain.status);
+        CHECK(c->depth == plain.depth);
+        CHECK(c->normal == plain.normal);
+        CHECK(c->point == plain.point);
+      }
+      ++compared;
+      if (plain.status == ContactStatus::overlap) ++overlaps;
+    }
+  }
+  CHECK(compared == 12000);
+  CHECK(overlaps > 8000);
 }
 
 TEST_CASE("polytope SAT: size limits send large polytopes elsewhere", "[contact]") {

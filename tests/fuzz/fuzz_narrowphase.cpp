@@ -161,8 +161,9 @@ void check_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, double a
   GRAINPACK_FUZZ_REQUIRE(c.status == ContactStatus::separated ||
                          c.status == ContactStatus::overlap || c.status == ContactStatus::failed);
   GRAINPACK_FUZZ_REQUIRE(finite(c));
-  // A pair hint, even one naming an axis that never separated this pair (or none at all), gives
-  // the same bits: an axis only ends the test when it shows a gap.
+  // A pair hint, even one naming an axis that never decided this pair (or none at all), gives
+  // the same bits: an axis only ends the test when it shows a gap, and the least overlap is
+  // taken with ties to the lower axis number, whatever axis is tried first.
   for (const int axis : {0, 3, 7, 11, 17, 30, 77, 150, 100000}) {
     PairHint hint{axis};
     const Contact hinted = collide(a, pa, b, pb, {}, &hint);

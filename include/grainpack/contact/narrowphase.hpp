@@ -129,14 +129,14 @@ Contact sphere_convex(const Sphere& a, const Pose& pa, const B& b, const Pose& p
 /// Two polytopes by the separating-axis test, in A's body frame.
 template <Polytope A, Polytope B>
 Contact polytope_pair(const A& a, const Pose& pa, const B& b, const Pose& pb, bool& handled,
-                      int* separating_axis) {
+                      int* hint) {
   Contact contact;
   handled = false;
   if (!sat_fits(a) || !sat_fits(b)) return contact;
   const Mat3 ra = pa.orientation.toRotationMatrix();
   const Mat3 r = ra.transpose() * pb.orientation.toRotationMatrix();
   const Vec3 t = ra.transpose() * (pb.position - pa.position);
-  const SatResult sat = polytope_sat_local(a, b, r, t, separating_axis);
+  const SatResult sat = polytope_sat_local(a, b, r, t, hint);
   if (!sat.valid) return contact;
   handled = true;
   if (sat.separated) return contact;
@@ -196,10 +196,11 @@ Contact general_collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
 
 }  // namespace detail
 
-/// Memory of one pair between collide() calls. Two Polytopes keep the axis that last separated
-/// them (detail::polytope_sat_local); other pairs leave it alone.
+/// Memory of one pair between collide() calls, one word (it sits in a DEM's per-pair record).
+/// Two Polytopes keep the number of the axis that last decided them, separating or of least
+/// overlap (detail::polytope_sat_local); other pairs leave it alone. -1: nothing yet.
 struct PairHint {
-  int separating_axis = -1;
+  int memo = -1;
 };
 
 /// Contact between shape A at pose pa and shape B at pose pb, in the world frame.
@@ -222,7 +223,8 @@ struct PairHint {
 /// EPA does).
 ///
 /// `hint`, when given, is what collide() remembers about this pair between calls (a DEM keeps one
-/// per candidate pair): it makes separated polytope pairs cheaper and never changes the result.
+/// per candidate pair): it makes separated and touching polytope pairs cheaper and never changes
+/// the result (the same bits with any hint, or none).
 template <Shape A, Shape B>
 Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
                 const NarrowphaseSettings& settings = {}, PairHint* hint = nullptr) {
@@ -254,7 +256,7 @@ Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
   } else if constexpr (Polytope<A> && Polytope<B>) {
     bool handled = false;
     const Contact contact =
-        detail::polytope_pair(a, pa, b, pb, handled, hint != nullptr ? &hint->separating_axis : nullptr);
+        detail::polytope_pair(a, pa, b, pb, handled, hint != nullptr ? &hint->memo : nullptr);
     if (handled) return contact;
     return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
   } else {

@@ -157,16 +157,45 @@ inline bool edge_pair_gap(const Vec3& na0, const Vec3& na1, const Vec3& directio
   return true;
 }
 
+/// The least of u . w over unit u on the shorter great arc from n0 to n1 (unit, not opposite),
+/// or a value below it: the arc's ends, or the circle's minimum -|w_perp| when it lies on the arc.
+inline double arc_minimum(const Vec3& n0, const Vec3& n1, const Vec3& w) {
+  double least = std::min(n0.dot(w), n1.dot(w));
+  const Vec3 c = n0.cross(n1);
+  const double cc = c.squaredNorm();
+  // The circle's minimiser -w_perp lies on the arc when it is past n0 and before n1 around c.
+  if (c.dot(n0.cross(w)) <= 0.0 && c.dot(w.cross(n1)) <= 0.0) {
+    const double along = cc > 0.0 ? w.dot(c) * w.dot(c) / cc : 0.0;
+    least = std::min(least, -std::sqrt(std::max(0.0, w.squaredNorm() - along)));
+  }
+  return least;
+}
+
+/// Radius of a ball about the body origin inside p (its least face offset), or 0 when the origin
+/// is not strictly inside (no bound then).
+template <Polytope P>
+double sat_inner_radius(const P& p) {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < p.faces().size(); ++f) least = std::min(least, sat_face_offset(p, f));
+  return least > 0.0 ? least : 0.0;
+}
+
 /// Separating-axis test of polytope A (at the origin of its frame, identity rotation) against
 /// polytope B given in A's frame by rotation `r` and centroid `t`.
 ///
-/// `separating_axis`, when given, remembers the axis that last proved the pair apart (faces of
-/// A, then faces of B, then edge pairs numbered i * (edges of B) + j; -1 none) and is tried
-/// first: a candidate pair that was apart usually still is, along the same axis. The result is
-/// the same with or without it: any axis with a gap proves separation, and the overlap case
-/// runs the full test.
+/// Axes are numbered: faces of A, then faces of B, then edge pairs i * (edges of B) + j. The
+/// result is the least gap, ties to the lower number, so it does not depend on the order in which
+/// axes are visited. `hint`, when given, names the axis that last decided the pair (the one that
+/// separated it, or the one of least overlap; -1 none) and is tried first: a separating one ends
+/// the test at once, a touching one starts the minimum low so that the edge bounds below skip more
+/// edges. Either way the result is the same bits as without it; the test stores its deciding axis.
+///
+/// Edge pruning (exact): on edge i's Gauss arc h_A(u) = u . p_i, and h_B(-u) >= r_B - u . t (a ball
+/// of B's inner radius about its centroid), so every axis of edge i has a gap of at least
+/// min over the arc of u . (p_i - t) + r_B; an edge whose bound is above the least gap found so
+/// far (with a rounding margin) cannot give the minimum and is skipped. The same for B's edges.
 template <Polytope A, Polytope B>
-SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t, int* separating_axis = nullptr) {
+SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t, int* hint = nullptr) {
   SatResult result;
   const auto& va = a.vertices();
   const auto& vb_body = b.vertices();
@@ -214,38 +243,73 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     }
     return count_ea >= 0 && count_eb >= 0;
   };
+  const std::size_t first_edge_axis = count_fa + count_fb;
+  const auto edge_axis = [&](int i, int j) {
+    return first_edge_axis + static_cast<std::size_t>(i) * static_cast<std::size_t>(count_eb) + static_cast<std::size_t>(j);
+  };
   const auto remember = [&](std::size_t axis) {
-    if (separating_axis != nullptr) *separating_axis = static_cast<int>(axis);
+    if (hint != nullptr) *hint = static_cast<int>(axis);
   };
 
-  if (separating_axis != nullptr && *separating_axis >= 0) {
-    const auto hint = static_cast<std::size_t>(*separating_axis);
-    if (hint < count_fa) {
-      if (face_a_gap(hint) < 0.0) return result;
-    } else if (hint < count_fa + count_fb) {
-      const std::size_t f = hint - count_fa;
-      if (face_b_gap(f, face_b_normal(f)) < 0.0) return result;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t best_index = std::numeric_limits<std::size_t>::max();
+  Vec3 best_axis = Vec3::UnitX();
+  // The least (gap, axis number): the same winner in any visiting order.
+  const auto better = [&](double h, std::size_t index) { return h < best || (h == best && index < best_index); };
+  const auto take_face_a = [&](double h, std::size_t f) {
+    best = h;
+    best_index = f;
+    best_axis = na[f];
+    result.feature = SatFeature::face_of_a;
+    result.face = static_cast<int>(f);
+  };
+  const auto take_face_b = [&](double h, std::size_t f, const Vec3& m) {
+    best = h;
+    best_index = count_fa + f;
+    best_axis = -m;
+    result.feature = SatFeature::face_of_b;
+    result.face = static_cast<int>(f);
+  };
+  const auto take_edges = [&](double h, int i, int j, const Vec3& axis) {
+    best = h;
+    best_index = edge_axis(i, j);
+    best_axis = axis;
+    result.feature = SatFeature::edge_pair;
+    result.edge_a = ea[i];
+    result.edge_b = eb[j];
+  };
+
+  if (hint != nullptr && *hint >= 0) {
+    const auto h_axis = static_cast<std::size_t>(*hint);
+    if (h_axis < count_fa) {
+      const double h = face_a_gap(h_axis);
+      if (h < 0.0) return result;
+      take_face_a(h, h_axis);
+    } else if (h_axis < first_edge_axis) {
+      const std::size_t f = h_axis - count_fa;
+      const Vec3 m = face_b_normal(f);
+      const double h = face_b_gap(f, m);
+      if (h < 0.0) return result;
+      take_face_b(h, f, m);
     } else if (list_edges() && count_eb > 0) {
-      const std::size_t pair = hint - count_fa - count_fb;
+      const std::size_t pair = h_axis - first_edge_axis;
       const auto i = static_cast<int>(pair / static_cast<std::size_t>(count_eb));
       const auto j = static_cast<int>(pair % static_cast<std::size_t>(count_eb));
       if (i < count_ea) {
+        // The same expressions as the edge loop below, so the same bits.
         const Vec3 na0 = na[ea[i].face0], na1 = na[ea[i].face1];
         const Vec3 direction_a = na1.cross(na0);
         const Vec3 nb0 = face_b_normal(eb[j].face0), nb1 = face_b_normal(eb[j].face1);
-        double gap = 0.0;
+        double h = 0.0;
         Vec3 axis;
-        if (edge_pair_gap(na0, na1, direction_a, -nb0.dot(direction_a), -nb1.dot(direction_a),
-                          nb1.cross(nb0), va[ea[i].vertex0], vb[eb[j].vertex0], gap, axis) &&
-            gap < 0.0) {
-          return result;
+        if (edge_pair_gap(na0, na1, direction_a, -nb0.dot(direction_a), -nb1.dot(direction_a), nb1.cross(nb0),
+                          va[ea[i].vertex0], vb[eb[j].vertex0], h, axis)) {
+          if (h < 0.0) return result;
+          take_edges(h, i, j, axis);
         }
       }
     }
   }
-
-  double best = std::numeric_limits<double>::infinity();
-  Vec3 best_axis = Vec3::UnitX();
 
   for (std::size_t f = 0; f < count_fa; ++f) {
     const double h = face_a_gap(f);
@@ -253,12 +317,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
       remember(f);
       return result;
     }
-    if (h < best) {
-      best = h;
-      best_axis = na[f];
-      result.feature = SatFeature::face_of_a;
-      result.face = static_cast<int>(f);
-    }
+    if (better(h, f)) take_face_a(h, f);
   }
   std::array<Vec3, sat_max_faces> nb;
   for (std::size_t f = 0; f < count_fb; ++f) {
@@ -269,12 +328,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
       remember(count_fa + f);
       return result;
     }
-    if (h < best) {
-      best = h;
-      best_axis = -m;
-      result.feature = SatFeature::face_of_b;
-      result.face = static_cast<int>(f);
-    }
+    if (better(h, count_fa + f)) take_face_b(h, f, m);
   }
 
   // Edge pairs whose Gauss-map arcs cross.
@@ -282,40 +336,50 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     result.valid = false;
     return result;
   }
+  // Edges whose bound could still beat `best` (>= 0 here: a negative gap has returned). The
+  // margin covers rounding of the bound and of the gaps (relative 1e-9 of the lengths involved).
+  const double inner_a = sat_inner_radius(a), inner_b = sat_inner_radius(b);
+  const auto may_beat = [&](double bound, double length) { return !(bound - 1e-9 * length > best); };
+  std::array<int, sat_max_edges> live_b;
+  int count_live_b = 0;
   // B's Gauss map is negated for D = A - B; its arc ends are -c, -d and (-d) x (-c) = d x c.
   std::array<Vec3, sat_max_edges> direction_b;  // contiguous for the loop
-  for (int j = 0; j < count_eb; ++j) direction_b[j] = nb[eb[j].face1].cross(nb[eb[j].face0]);
-  for (int i = 0; i < count_ea; ++i) {
+  for (int j = 0; j < count_eb; ++j) {
+    const Vec3& pb = vb[eb[j].vertex0];
+    // h_B(-u) = v . pb for v = -u on B's arc, h_A(u) >= inner_a.
+    if (!may_beat(arc_minimum(nb[eb[j].face0], nb[eb[j].face1], pb) + inner_a, pb.norm() + inner_a)) continue;
+    direction_b[count_live_b] = nb[eb[j].face1].cross(nb[eb[j].face0]);
+    live_b[count_live_b++] = j;
+  }
+  for (int i = 0; i < count_ea && count_live_b > 0; ++i) {
     const Vec3 na0 = na[ea[i].face0];
     const Vec3 na1 = na[ea[i].face1];
-    const Vec3 direction_a = na1.cross(na0);
     const Vec3 pa = va[ea[i].vertex0];
+    {
+      const Vec3 w = pa - t;
+      if (!may_beat(arc_minimum(na0, na1, w) + inner_b, w.norm() + inner_b)) continue;
+    }
+    const Vec3 direction_a = na1.cross(na0);
     // c . (b x a) and d . (b x a) with c, d = -nb take one product per face of B, not two per
     // edge: the same bits, as negation is exact.
     std::array<double, sat_max_faces> side;
     for (std::size_t f = 0; f < count_fb; ++f) side[f] = -nb[f].dot(direction_a);
-    for (int j = 0; j < count_eb; ++j) {
+    for (int k = 0; k < count_live_b; ++k) {
+      const int j = live_b[k];
       double h = 0.0;
       Vec3 axis;
-      if (!edge_pair_gap(na0, na1, direction_a, side[eb[j].face0], side[eb[j].face1], direction_b[j], pa,
+      if (!edge_pair_gap(na0, na1, direction_a, side[eb[j].face0], side[eb[j].face1], direction_b[k], pa,
                          vb[eb[j].vertex0], h, axis)) {
         continue;
       }
       if (h < 0.0) {
-        remember(count_fa + count_fb + static_cast<std::size_t>(i) * static_cast<std::size_t>(count_eb) +
-                 static_cast<std::size_t>(j));
+        remember(edge_axis(i, j));
         return result;
       }
-      if (h < best) {
-        best = h;
-        best_axis = axis;
-        result.feature = SatFeature::edge_pair;
-        result.edge_a = ea[i];
-        result.edge_b = eb[j];
-      }
+      if (better(h, edge_axis(i, j))) take_edges(h, i, j, axis);
     }
   }
-  if (separating_axis != nullptr) *separating_axis = -1;  // touching: no axis to try next time
+  remember(best_index);  // touching: the axis of least overlap starts the next test
   result.separated = !(best > 0.0);
   result.depth = best;
   result.axis = best_axis;
