@@ -157,18 +157,19 @@ inline bool edge_pair_gap(const Vec3& na0, const Vec3& na1, const Vec3& directio
   return true;
 }
 
-/// The least of u . w over unit u on the shorter great arc from n0 to n1 (unit, not opposite),
-/// or a value below it: the arc's ends, or the circle's minimum -|w_perp| when it lies on the arc.
-inline double arc_minimum(const Vec3& n0, const Vec3& n1, const Vec3& w) {
-  double least = std::min(n0.dot(w), n1.dot(w));
+/// Whether min over unit u on the shorter great arc from n0 to n1 (unit, not opposite) of
+/// u . w, plus `offset`, may be at most `limit`: the arc's ends first (the common answer), then
+/// the circle's minimum -|w_perp| when it lies on the arc.
+inline bool arc_may_reach(const Vec3& n0, const Vec3& n1, const Vec3& w, double offset, double limit) {
+  if (!(std::min(n0.dot(w), n1.dot(w)) + offset > limit)) return true;
   const Vec3 c = n0.cross(n1);
-  const double cc = c.squaredNorm();
   // The circle's minimiser -w_perp lies on the arc when it is past n0 and before n1 around c.
   if (c.dot(n0.cross(w)) <= 0.0 && c.dot(w.cross(n1)) <= 0.0) {
+    const double cc = c.squaredNorm();
     const double along = cc > 0.0 ? w.dot(c) * w.dot(c) / cc : 0.0;
-    least = std::min(least, -std::sqrt(std::max(0.0, w.squaredNorm() - along)));
+    return !(offset - std::sqrt(std::max(0.0, w.squaredNorm() - along)) > limit);
   }
-  return least;
+  return false;
 }
 
 /// Radius of a ball about the body origin inside p (its least face offset), or 0 when the origin
@@ -190,12 +191,16 @@ double sat_inner_radius(const P& p) {
 /// the test at once, a touching one starts the minimum low so that the edge bounds below skip more
 /// edges. Either way the result is the same bits as without it; the test stores its deciding axis.
 ///
-/// Edge pruning (exact): on edge i's Gauss arc h_A(u) = u . p_i, and h_B(-u) >= r_B - u . t (a ball
-/// of B's inner radius about its centroid), so every axis of edge i has a gap of at least
-/// min over the arc of u . (p_i - t) + r_B; an edge whose bound is above the least gap found so
-/// far (with a rounding margin) cannot give the minimum and is skipped. The same for B's edges.
+/// Pruning (exact): h_B(-u) >= r_B - u . t for a ball of B's inner radius r_B about its centroid
+/// t, and h_A(u) >= r_A. So A's face f has a gap of at least o_f - n_f . t + r_B, and on edge i's
+/// Gauss arc, where h_A(u) = u . p_i, every axis of edge i has a gap of at least min over the arc
+/// of u . (p_i - t) + r_B; likewise for B. A face or edge whose bound is above the least gap found
+/// so far (with a rounding margin) cannot give the minimum and is skipped.
+// Flattened: at -O2 g++ calls Eigen's 3-vector dot and product out of line here, a third of the
+// time of a touching pair. Inlining keeps every operation, so the same bits.
 template <Polytope A, Polytope B>
-SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t, int* hint = nullptr) {
+[[gnu::flatten]] SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& t,
+                                              int* hint = nullptr) {
   SatResult result;
   const auto& va = a.vertices();
   const auto& vb_body = b.vertices();
@@ -311,7 +316,11 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     }
   }
 
+  // The margin covers rounding of the bounds and of the gaps (1e-9 of the lengths involved).
+  const double inner_a = sat_inner_radius(a), inner_b = sat_inner_radius(b);
+  const double margin_a = 1e-9 * (t.norm() + a.bounding_radius() + b.bounding_radius());
   for (std::size_t f = 0; f < count_fa; ++f) {
+    if (sat_face_offset(a, f) - Vec3(na[f]).dot(t) + inner_b - margin_a > best) continue;
     const double h = face_a_gap(f);
     if (h < 0.0) {
       remember(f);
@@ -323,6 +332,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
   for (std::size_t f = 0; f < count_fb; ++f) {
     const Vec3 m = face_b_normal(f);
     nb[f] = m;
+    if (sat_face_offset(b, f) + m.dot(t) + inner_a - margin_a > best) continue;
     const double h = face_b_gap(f, m);
     if (h < 0.0) {
       remember(count_fa + f);
@@ -336,10 +346,8 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     result.valid = false;
     return result;
   }
-  // Edges whose bound could still beat `best` (>= 0 here: a negative gap has returned). The
-  // margin covers rounding of the bound and of the gaps (relative 1e-9 of the lengths involved).
-  const double inner_a = sat_inner_radius(a), inner_b = sat_inner_radius(b);
-  const auto may_beat = [&](double bound, double length) { return !(bound - 1e-9 * length > best); };
+  // Edges whose bound could still beat `best` (>= 0 here: a negative gap has returned).
+  const double limit = best + margin_a;
   std::array<int, sat_max_edges> live_b;
   int count_live_b = 0;
   // B's Gauss map is negated for D = A - B; its arc ends are -c, -d and (-d) x (-c) = d x c.
@@ -347,7 +355,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
   for (int j = 0; j < count_eb; ++j) {
     const Vec3& pb = vb[eb[j].vertex0];
     // h_B(-u) = v . pb for v = -u on B's arc, h_A(u) >= inner_a.
-    if (!may_beat(arc_minimum(nb[eb[j].face0], nb[eb[j].face1], pb) + inner_a, pb.norm() + inner_a)) continue;
+    if (!arc_may_reach(nb[eb[j].face0], nb[eb[j].face1], pb, inner_a, limit)) continue;
     direction_b[count_live_b] = nb[eb[j].face1].cross(nb[eb[j].face0]);
     live_b[count_live_b++] = j;
   }
@@ -355,10 +363,7 @@ SatResult polytope_sat_local(const A& a, const B& b, const Mat3& r, const Vec3& 
     const Vec3 na0 = na[ea[i].face0];
     const Vec3 na1 = na[ea[i].face1];
     const Vec3 pa = va[ea[i].vertex0];
-    {
-      const Vec3 w = pa - t;
-      if (!may_beat(arc_minimum(na0, na1, w) + inner_b, w.norm() + inner_b)) continue;
-    }
+    if (!arc_may_reach(na0, na1, Vec3(pa - t), inner_b, limit)) continue;
     const Vec3 direction_a = na1.cross(na0);
     // c . (b x a) and d . (b x a) with c, d = -nb take one product per face of B, not two per
     // edge: the same bits, as negation is exact.
@@ -417,7 +422,7 @@ inline std::pair<Vec3, Vec3> closest_points_of_segments(const Vec3& p0, const Ve
 /// compaction of octahedra). The weights make the point move continuously: a point that starts
 /// to penetrate enters with weight zero.
 template <Polytope A, Polytope B>
-Vec3 polytope_contact_point_local(const A& a, const B& b, const Mat3& r, const Vec3& t,
+[[gnu::flatten]] Vec3 polytope_contact_point_local(const A& a, const B& b, const Mat3& r, const Vec3& t,
                                   const SatResult& sat) {
   const auto vertex_a = [&](int i) { return Vec3(a.vertices()[static_cast<std::size_t>(i)]); };
   const auto vertex_b = [&](int i) { return Vec3(r * Vec3(b.vertices()[static_cast<std::size_t>(i)]) + t); };
