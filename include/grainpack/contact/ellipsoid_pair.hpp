@@ -275,8 +275,11 @@ inline bool ellipsoid_form_less(const EllipsoidForm& a, const EllipsoidForm& b) 
 /// centre line, certified at once when shallow (the common DEM contact); otherwise the lowest
 /// converged Newton minimum from the +-principal axes of both bodies and the +-cross product of
 /// their shortest axes (thin bodies have narrow valleys along those), lowest start first.
-inline EllipsoidPairResult ellipsoid_pair_minimum_ordered(const EllipsoidForm& a,
-                                                          const EllipsoidForm& b, double scale) {
+// Flattened: at -O2 g++ calls Eigen's small products out of line in Newton's loop; inlining
+// keeps every operation, so the same bits.
+[[gnu::flatten]] inline EllipsoidPairResult ellipsoid_pair_minimum_ordered(const EllipsoidForm& a,
+                                                                           const EllipsoidForm& b,
+                                                                           double scale) {
   EllipsoidPairResult result;
   const EllipsoidPairFunction f{&a, &b, a.position - b.position};
   const Vec3 line = b.position - a.position;

@@ -208,9 +208,10 @@ struct EllipsoidPolytopeMinimum {
 
 /// Contact of ellipsoid E (semi-axes, pose) with polytope P (pose), in the world frame, normal
 /// from E to P. `handled` is false when P exceeds the fixed buffers (then nothing is computed).
+// Flattened for the reason given at ellipsoid_pair_minimum_ordered: the same bits, less call cost.
 template <Polytope P>
-Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const P& p,
-                                   const Pose& pp, bool& handled) {
+[[gnu::flatten]] Contact ellipsoid_polytope_contact(const Vec3& semi_axes, const Pose& pe, const P& p,
+                                                    const Pose& pp, bool& handled) {
   Contact contact;
   handled = false;
   if (!sat_fits(p)) return contact;

@@ -173,12 +173,12 @@ inline bool arc_may_reach(const Vec3& n0, const Vec3& n1, const Vec3& w, double 
 }
 
 /// Radius of a ball about the body origin inside p (its least face offset), or 0 when the origin
-/// is not strictly inside (no bound then).
+/// is not strictly inside or the offsets are not finite (no bound then).
 template <Polytope P>
 double sat_inner_radius(const P& p) {
   double least = std::numeric_limits<double>::infinity();
   for (std::size_t f = 0; f < p.faces().size(); ++f) least = std::min(least, sat_face_offset(p, f));
-  return least > 0.0 ? least : 0.0;
+  return least > 0.0 && std::isfinite(least) ? least : 0.0;
 }
 
 /// Separating-axis test of polytope A (at the origin of its frame, identity rotation) against
