@@ -404,3 +404,39 @@ TEST_CASE("collide: path selection follows the shape types", "[contact]") {
   REQUIRE(general.status == ContactStatus::overlap);
   CHECK(general.depth == Approx(exact.depth).epsilon(1e-2));
 }
+
+TEST_CASE("collide: a pair hint, stale or random, changes no result for any pair type", "[contact]") {
+  // The World keeps one hint per candidate pair and does not checkpoint it, so a restarted run
+  // is bit for bit the same only if no hint changes an answer.
+  Rng rng(1313);
+  const Sphere sphere(0.4);
+  const Ellipsoid ellipsoid(0.5, 0.375, 0.25), needle(0.5, 5e-4, 5e-4);
+  const ConvexPolyhedron cube = make_polyhedron(PolyhedronKind::hexahedron_1);
+  const ConvexPolyhedron heptahedron = make_polyhedron(PolyhedronKind::heptahedron_2);
+  const auto check = [&](const auto& a, const auto& b) {
+    const double reach = a.bounding_radius() + b.bounding_radius();
+    for (int trial = 0; trial < 200; ++trial) {
+      Pose pa, pb;
+      pa.orientation = random_orientation(rng);
+      pb.orientation = random_orientation(rng);
+      pb.position = random_unit_vector(rng) * (uniform(rng, 0.2, 1.0) * reach);
+      const Contact plain = collide(a, pa, b, pb);
+      for (const int memo : {-1, 0, 5, 41, static_cast<int>(rng() % 1000), 1 << 30}) {
+        PairHint hint{memo};
+        const Contact hinted = collide(a, pa, b, pb, {}, &hint);
+        REQUIRE(hinted.status == plain.status);
+        CHECK(hinted.depth == plain.depth);
+        CHECK(hinted.normal == plain.normal);
+        CHECK(hinted.point == plain.point);
+      }
+    }
+  };
+  check(sphere, sphere);
+  check(sphere, cube);
+  check(sphere, ellipsoid);
+  check(ellipsoid, needle);
+  check(ellipsoid, cube);
+  check(cube, needle);
+  check(cube, heptahedron);
+  check(heptahedron, heptahedron);
+}
