@@ -194,7 +194,7 @@ class Executor {
   template <class Body>
   void for_range(std::size_t count, std::size_t grain, Body&& body) {
     if (count == 0) return;
-    const std::size_t target = 4 * std::size_t{threads_};  // a few per thread: load balance
+    const std::size_t target = 16 * std::size_t{threads_};  // many per thread: contact costs vary
     const std::size_t size = std::max(grain, (count + target - 1) / target);
     const std::size_t chunks = (count + size - 1) / size;
     if (chunks == 1 || serial()) {

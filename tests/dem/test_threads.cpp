@@ -7,6 +7,7 @@
 // (particles, contact history and records, walls, time and counters).
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <future>
@@ -77,8 +78,11 @@ void compress(ThreadsWorld& world, std::size_t steps) {
   }
 }
 
+std::atomic<std::size_t> host_parallel_loops{0};
+
 /// A host's parallel-for that runs the chunks on std::async tasks, last chunk first.
 void reversed_async_parallel_for(std::size_t chunks, const std::function<void(std::size_t)>& run) {
+  host_parallel_loops.fetch_add(1);
   std::vector<std::future<void>> tasks;
   for (std::size_t c = chunks; c-- > 0;) tasks.push_back(std::async(std::launch::async, [&run, c] { run(c); }));
   for (auto& t : tasks) t.get();
@@ -104,6 +108,7 @@ TEST_CASE("Threads: the state is bit for bit the same on 1, 2, 3 and 8 threads",
   SECTION("a host's own parallel-for gives the same bits") {
     ThreadsWorld world = threads_scene(4, reversed_async_parallel_for);
     compress(world, steps);
+    CHECK(host_parallel_loops.load() > 0);  // the host ran the loops that had more than one chunk
     CHECK((threads_state_bytes(world) == reference));
   }
 }
