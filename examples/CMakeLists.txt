@@ -5,6 +5,27 @@ foreach(source IN LISTS grainpack_examples)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE grainpack::grainpack grainpack_dev_options)
+  # Every example answers --help and refuses an unknown option, creating nothing either way.
+  if(GRAINPACK_BUILD_TESTS)
+    foreach(check IN ITEMS help unknown)
+      if(check STREQUAL help)
+        set(arguments "--help")
+        set(expect_exit 0)
+        set(expect_text "Options:")
+        set(title "examples: ${name} --help prints its options and creates nothing")
+      else()
+        set(arguments "not_an_option")
+        set(expect_exit 2)
+        set(expect_text "unknown option 'not_an_option'")
+        set(title "examples: ${name} refuses an unknown argument and creates nothing")
+      endif()
+      add_test(NAME "${title}"
+               COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:${name}> -DARGS=${arguments}
+                       -DEXPECT_EXIT=${expect_exit} "-DEXPECT_TEXT=${expect_text}"
+                       -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_check/${name}_${check}
+                       -P ${PROJECT_SOURCE_DIR}/tests/example_cli.cmake)
+    endforeach()
+  endif()
 endforeach()
 
 # `cmake --build build --target figures` reruns the paper's tables and figures into
@@ -14,7 +35,7 @@ set(figures_dir ${PROJECT_BINARY_DIR}/figures)
 set(figure_commands "")
 foreach(example IN ITEMS reproduce_tables figure3_composite_sv figure4_ellipsoid_contours
                          figure5_6a_cement_sv)
-  list(APPEND figure_commands COMMAND $<TARGET_FILE:${example}> ${figures_dir})
+  list(APPEND figure_commands COMMAND $<TARGET_FILE:${example}> --out ${figures_dir})
 endforeach()
 if(GNUPLOT_EXECUTABLE)
   foreach(script IN ITEMS figure3 figure4 figure5_6a)

@@ -12,9 +12,8 @@ namespace examples {
 
 using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 
-/// Output directory: the first command-line argument, else "out"; created if missing.
-inline std::filesystem::path output_directory(int argc, char** argv) {
-  std::filesystem::path dir = argc > 1 ? argv[1] : "out";
+/// The output directory `dir`, created if missing (after the command line was parsed).
+inline std::filesystem::path output_directory(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   return dir;
 }

@@ -2,24 +2,28 @@
 // Figure 3 of He et al. (2015): S-V of composite polyhedra (the nine solids of Table 2 mixed by
 // Guo's and by the revised proportions) against the crushed-rock regressions GR and LS of Table 1.
 // Particles are sized by sieve size, drawn uniformly in 4-20 mm (volumes up to a few thousand
-// mm^3, the range of Table 1). Writes figure3.csv into the output directory (first argument,
-// default "out"); plot with examples/plot/figure3.gp. Second argument: particles per mix.
+// mm^3, the range of Table 1). Writes figure3.csv into --out (default "out"); plot with
+// examples/plot/figure3.gp. --particles: particles per mix.
 #include <cstdio>
-#include <cstdlib>
 
+#include "command_line.hpp"
 #include "example_output.hpp"
 #include "grainpack/analysis/mixture.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/random.hpp"
 
 int main(int argc, char** argv) {
-  const auto out_dir = examples::output_directory(argc, argv);
-  const long requested = argc > 2 ? std::strtol(argv[2], nullptr, 10) : 2000;
-  if (requested < 2) {
-    std::fprintf(stderr, "figure3: particles per mix = %ld is invalid; allowed: >= 2\n", requested);
+  std::filesystem::path out = "out";
+  std::size_t count = 2000;
+  examples::CommandLine line("figure3_composite_sv", "Figure 3: S-V of the composite polyhedra against Table 1");
+  line.option("--out", out, "output directory (created)");
+  line.option("--particles", count, "particles per mix, >= 2");
+  if (const auto exit_code = line.parse_or_exit(argc, argv)) return *exit_code;
+  if (count < 2) {
+    std::fprintf(stderr, "figure3_composite_sv: --particles = %zu is invalid; allowed: >= 2\n", count);
     return 2;
   }
-  const auto count = static_cast<std::size_t>(requested);
+  const auto out_dir = examples::output_directory(out);
   constexpr double d_min = 4.0, d_max = 20.0;  // mm
 
   const auto csv = examples::open_output(out_dir, "figure3.csv");

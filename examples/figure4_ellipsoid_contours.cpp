@@ -1,17 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Figure 4 of He et al. (2015): sphericity and S/V^(2/3) of ellipsoids over elongation (b/a) and
 // flatness (c/b), with the band of a' that matches the river gravels IN (6.06) and AZ (5.95).
-// Writes figure4.csv into the output directory (first argument, default "out"); plot with
-// examples/plot/figure4.gp.
+// Writes figure4.csv into --out (default "out"); plot with examples/plot/figure4.gp.
 #include <algorithm>
 #include <cstdio>
 
+#include "command_line.hpp"
 #include "example_output.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
 
 int main(int argc, char** argv) {
-  const auto out_dir = examples::output_directory(argc, argv);
+  std::filesystem::path out = "out";
+  examples::CommandLine line("figure4_ellipsoid_contours", "Figure 4: sphericity and a' of ellipsoids");
+  line.option("--out", out, "output directory (created)");
+  if (const auto exit_code = line.parse_or_exit(argc, argv)) return *exit_code;
+  const auto out_dir = examples::output_directory(out);
   const auto file = examples::open_output(out_dir, "figure4.csv");
   std::FILE* csv = file.get();
   std::fprintf(csv, "elongation,flatness,sphericity,a_prime\n");

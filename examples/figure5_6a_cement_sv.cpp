@@ -2,13 +2,13 @@
 // Figures 5 and 6(a) of He et al. (2015): S-V of the nine polyhedra (each follows S = a' V^(2/3))
 // and of 1000 random octahedra with longest axis 10-50 um, against the reference cement
 // (NIST cement 133: a' = 5.8, and NIST's own fit S = 8.0 V^0.64). Writes figure5.csv (one row per
-// polyhedron and volume) and figure6a.csv (one row per octahedron) into the output directory
-// (first argument, default "out"); plot with examples/plot/figure5_6a.gp. Second argument: seed.
+// polyhedron and volume) and figure6a.csv (one row per octahedron) into --out (default "out");
+// plot with examples/plot/figure5_6a.gp. --seed: the octahedra's random seed.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <vector>
 
+#include "command_line.hpp"
 #include "example_output.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
@@ -16,8 +16,13 @@
 #include "grainpack/shapes/random_octahedron.hpp"
 
 int main(int argc, char** argv) {
-  const auto out_dir = examples::output_directory(argc, argv);
-  const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 133;
+  std::filesystem::path out = "out";
+  unsigned long long seed = 133;
+  examples::CommandLine line("figure5_6a_cement_sv", "Figures 5 and 6(a): S-V of polyhedra and random octahedra");
+  line.option("--out", out, "output directory (created)");
+  line.option("--seed", seed, "random seed of the octahedra");
+  if (const auto exit_code = line.parse_or_exit(argc, argv)) return *exit_code;
+  const auto out_dir = examples::output_directory(out);
 
   // Figure 5: each solid scaled through the reference cement's volume range, 1e4-1.5e5 um^3.
   const auto fig5 = examples::open_output(out_dir, "figure5.csv");

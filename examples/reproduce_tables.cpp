@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Tables 1 and 2 of He et al. (2015), recomputed: the S-V arithmetic of Table 1 (a' and
 // sphericity from the printed S = a V^b fits) and the shape indices of the nine polyhedra of
-// Table 2. Prints both tables and writes table1.csv and table2.csv into the output directory
-// (first argument, default "out").
+// Table 2. Prints both tables and writes table1.csv and table2.csv into --out (default "out").
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "example_output.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
@@ -35,7 +35,11 @@ std::string rounds_to(double computed, double printed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto out_dir = examples::output_directory(argc, argv);
+  std::filesystem::path out = "out";
+  examples::CommandLine line("reproduce_tables", "Tables 1 and 2 of He et al. (2015), recomputed");
+  line.option("--out", out, "output directory (created)");
+  if (const auto exit_code = line.parse_or_exit(argc, argv)) return *exit_code;
+  const auto out_dir = examples::output_directory(out);
 
   std::printf("Table 1: S = a V^b of Erdogan et al., a' = fit of S = a' V^(2/3), sphericity = 4.836/a'\n");
   std::printf("%-5s %5s %5s %6s | %8s %12s %12s | %8s %10s\n", "type", "a", "b", "R^2",

@@ -1,6 +1,11 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# The long accuracy sweeps draw a third of their samples under a sanitizer (tests/support/sweep.hpp).
+if(GRAINPACK_SANITIZE)
+  add_compile_definitions(GRAINPACK_TESTS_SANITIZED)
+endif()
+
 # One test executable per layer directory (tests/shapes/*.cpp -> shapes_tests, the robustness
 # tests in tests/test_*.cpp -> robustness_tests): one link per layer instead of one per file.
 # Each TEST_CASE is its own ctest case, named "<layer>: <test case>", so ctest -j still runs

@@ -24,6 +24,7 @@
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
 #include "grainpack/shapes/sphere.hpp"
+#include "support/sweep.hpp"
 
 using namespace grainpack;
 using namespace grainpack::testing;
@@ -344,7 +345,7 @@ struct Tolerance {
 /// bounding radius or longest semi-axis). Returns the worst errors per depth.
 template <class A, class B>
 std::array<Cell, depths.size()> run_matrix(const char* name, const A& a, const B& b, const Tolerance& tolerance,
-                                           Rng& rng, double size = 0.0, int trials = 3) {
+                                           Rng& rng, double size = 0.0, int trials = grainpack_test::sweep_samples(3)) {
   std::array<Cell, depths.size()> cells{};
   const double reach = a.bounding_radius() + b.bounding_radius();
   const double smaller = size > 0.0 ? size : std::min(size_of(a), size_of(b));

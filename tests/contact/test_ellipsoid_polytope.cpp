@@ -284,4 +284,43 @@ TEST_CASE("collide: gravel against crushed rock that libccd failed on is resolve
   CHECK(collide(rock, pr, gravel, pg, forced).status == ContactStatus::failed);
 }
 
+TEST_CASE("collide: concentric, aligned ellipsoid and polytope find the minimum on an axis", "[contact]") {
+  // P's vertices on E's axes and principal planes make terms of the point-ellipsoid equation
+  // vanish; the minimum may then sit on E's shortest axis (a fuzzed disc in an octahedron: the
+  // depth was 0.0625586 against 0.0625305 along that axis). Reference and tolerance as above.
+  const std::vector<Ellipsoid> ellipsoids = {Ellipsoid(0.0625, 3.0517578125e-05, 0.038116455078125),
+                                             Ellipsoid(0.5, 0.45, 5e-5), Ellipsoid(0.5, 5e-4, 5e-4),
+                                             Ellipsoid(0.5, 0.375, 0.25)};
+  const std::vector<ConvexPolyhedron> polytopes = {
+      octahedron_from_semi_axes(0.0625, 0.0625, 0.0625), octahedron_from_semi_axes(0.6, 0.4, 0.3),
+      ConvexPolyhedron::from_points(std::vector<Vec3>{Vec3(-0.3, -0.3, -0.3), Vec3(0.3, -0.3, -0.3),
+                                                      Vec3(-0.3, 0.3, -0.3), Vec3(0.3, 0.3, -0.3),
+                                                      Vec3(-0.3, -0.3, 0.3), Vec3(0.3, -0.3, 0.3),
+                                                      Vec3(-0.3, 0.3, 0.3), Vec3(0.3, 0.3, 0.3)})};
+  // Identity, the cyclic turn x -> y -> z, and a quarter turn about z.
+  const std::vector<Eigen::Quaterniond> turns = {Eigen::Quaterniond::Identity(),
+                                                 Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5),
+                                                 Eigen::Quaterniond(std::sqrt(0.5), 0.0, 0.0, std::sqrt(0.5))};
+  for (std::size_t i = 0; i < ellipsoids.size(); ++i) {
+    for (std::size_t j = 0; j < polytopes.size(); ++j) {
+      for (std::size_t k = 0; k < turns.size(); ++k) {
+        const Ellipsoid& e = ellipsoids[i];
+        const ConvexPolyhedron& p = polytopes[j];
+        Pose pe, pp;
+        pe.position = Vec3(1, 1, 1);
+        pe.orientation = turns[1];
+        pp.position = pe.position;
+        pp.orientation = turns[k];
+        const double reach = e.bounding_radius() + p.bounding_radius();
+        const Contact contact = collide(e, pe, p, pp);
+        const double reference = static_cast<double>(reference_depth(e, pe, p, pp));
+        INFO("ellipsoid " << i << ", polytope " << j << ", turn " << k << ", reference " << reference
+                          << ", ours " << contact.depth);
+        REQUIRE(contact.status == ContactStatus::overlap);
+        CHECK(std::abs(contact.depth - reference) <= 1e-9 * reach);
+      }
+    }
+  }
+}
+
 }  // namespace ellipsoid_polytope_tests

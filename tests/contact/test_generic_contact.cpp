@@ -19,6 +19,7 @@
 #include "grainpack/shapes/convex_polyhedron.hpp"
 #include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/polyhedra.hpp"
+#include "support/sweep.hpp"
 
 using namespace grainpack;
 using namespace grainpack::testing;
@@ -251,7 +252,7 @@ void check_depths(const std::string& name, const A& a, const B& b, Rng& rng,
   const double size = std::min(a.bounding_radius(), b.bounding_radius());  // depths relative to the smaller
   for (const double relative : {1e-9, 1e-6, 1e-2, 0.1, 0.5}) {
     Cell cell;
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < grainpack_test::sweep_samples(12); ++i) {
       Pose pa;
       pa.orientation = random_orientation(rng);
       if (i % 3 == 2) pa.position = random_unit_vector(rng) * (1e6 * length);

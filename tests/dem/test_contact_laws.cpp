@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -18,6 +19,7 @@ namespace {
 struct Collision {
   double restitution;
   double duration;
+  double deepest = 0.0;  ///< largest overlap during the contact
 };
 
 /// Head-on collision of two point masses along x, integrated by velocity Verlet with the force
@@ -28,7 +30,7 @@ Collision collide_head_on(const Law& law, double m1, double m2, double radius, d
                           double time_step) {
   double x1 = -radius, x2 = radius, v1 = 0.5 * speed, v2 = -0.5 * speed;
   double f = 0.0;  // force on 2
-  double contact_time = 0.0;
+  double contact_time = 0.0, deepest = 0.0;
   Vec3 history = Vec3::Zero();
   ContactKinematics k;
   k.effective_mass = m1 * m2 / (m1 + m2);
@@ -40,6 +42,7 @@ Collision collide_head_on(const Law& law, double m1, double m2, double radius, d
     x1 += time_step * v1;
     x2 += time_step * v2;
     k.overlap = 2.0 * radius - (x2 - x1);
+    deepest = std::max(deepest, k.overlap);
     f = 0.0;
     if (k.overlap > 0.0) {
       k.relative_velocity = Vec3(v2 - v1, 0.0, 0.0);
@@ -53,7 +56,7 @@ Collision collide_head_on(const Law& law, double m1, double m2, double radius, d
     v1 -= 0.5 * time_step * f / m1;
     v2 += 0.5 * time_step * f / m2;
   }
-  return {(v2 - v1) / speed, contact_time};
+  return {(v2 - v1) / speed, contact_time, deepest};
 }
 
 }  // namespace
@@ -122,6 +125,34 @@ TEST_CASE("Contact laws: elastic Hertz impact lasts 2.87 (m*^2/(R* E*^2 v))^(1/5
     CHECK(hit.duration == Approx(expected).epsilon(0.01));
     CHECK(hit.restitution == Approx(1.0).epsilon(1e-3));
   }
+}
+
+TEST_CASE("Contact laws: the modulus for a target overlap gives that overlap in an elastic impact", "[dem][laws]") {
+  // youngs_modulus_for_overlap inverts delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985,
+  // Sec. 11.4); the integrated head-on impact of two like grains must reach the target. Tolerance
+  // 0.5%: the step is 1/2000 of the impact, so the sampled deepest point is within 1e-6 of it, and
+  // the force sees the half-step velocity.
+  const double density = 2650.0, nu = 0.3;
+  for (const double radius : {5e-4, 8e-3}) {
+    for (const double speed : {0.1, 1.4}) {
+      for (const double target : {0.01, 0.05}) {
+        const double modulus = grainpack::youngs_modulus_for_overlap(radius, density, speed, target, nu);
+        const grainpack::Material m{density, modulus, nu, 1.0, 0.0, 0.0};
+        const auto law = HertzMindlin::from(grainpack::combine(m, m));
+        const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+        CHECK(grainpack::hertz_impact_overlap(0.5 * mass, 0.5 * radius, law.effective_youngs_modulus, speed) ==
+              Approx(target * radius).epsilon(1e-12));
+        const double t_c = grainpack::hertz_contact_duration(0.5 * mass, 0.5 * radius, law.effective_youngs_modulus, speed);
+        const auto hit = collide_head_on(law, mass, mass, radius, speed, t_c / 2000.0);
+        INFO("radius " << radius << ", speed " << speed << ", target " << target);
+        CHECK(hit.deepest / radius == Approx(target).epsilon(5e-3));
+      }
+    }
+  }
+  CHECK_THROWS_WITH(grainpack::youngs_modulus_for_overlap(1e-3, 2650.0, 1.0, 0.0),
+                    Catch::Contains("relative_overlap"));
+  CHECK_THROWS_WITH(grainpack::youngs_modulus_for_overlap(1e-3, 2650.0, -1.0, 0.05),
+                    Catch::Contains("impact_speed"));
 }
 
 TEST_CASE("Contact laws: Coulomb limit caps the tangential force and resets the spring", "[dem][laws]") {

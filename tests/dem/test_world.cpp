@@ -323,13 +323,16 @@ TEST_CASE("World: blow-ups are reported with particle and step", "[dem][world][i
     World<Sphere> world(WorldDef{.gravity = Vec3::Zero(), .time_step = 1e-3}, {m});
     world.add(Sphere(5e-4), Pose{Vec3(1.0, 0.0, 0.0)});
     world.add(Sphere(5e-4), Pose{}, Vec3(1.0, 0.0, 0.0));  // 1 mm per step: 2 radii
-    CHECK_THROWS_WITH(world.step(5), Catch::Contains("particle 1") && Catch::Contains("step 1"));
+    CHECK_THROWS_WITH(world.step(5), Catch::Contains("particle 1") && Catch::Contains("step 1") &&
+                                         Catch::Contains("lower WorldDef::time_step"));
   }
   SECTION("overlap beyond the limit") {
     World<Sphere> world(WorldDef{.gravity = Vec3::Zero(), .time_step = 1e-6}, {m});
     world.add(Sphere(5e-4), Pose{Vec3(-6e-4, 0.0, 0.0)}, Vec3(100.0, 0.0, 0.0));
     world.add(Sphere(5e-4), Pose{Vec3(6e-4, 0.0, 0.0)}, Vec3(-100.0, 0.0, 0.0));
-    CHECK_THROWS_WITH(world.step(100), Catch::Contains("particles 0 and 1") && Catch::Contains("overlap"));
+    // The message says what to change.
+    CHECK_THROWS_WITH(world.step(100), Catch::Contains("particles 0 and 1") && Catch::Contains("overlap") &&
+                                           Catch::Contains("raise Material::youngs_modulus"));
   }
   SECTION("non-finite state") {
     World<Sphere> world(WorldDef{.gravity = Vec3(0.0, 0.0, -1e308), .time_step = 1e-3}, {m});

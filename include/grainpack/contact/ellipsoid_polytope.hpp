@@ -164,9 +164,19 @@ int point_ellipsoid_normals(const Eigen::Matrix<double, N, 1>& alpha,
   // Between the two smallest poles, delta in (-gap_mid, 0): 0 or 2 roots of a convex residual,
   // only for a point inside the evolute, (A^(2/3) + B^(2/3))^(3/2) < gap_mid with A, B its two
   // shortest-axis terms (the other terms only add; A + B >= gap_mid rules it out cheaply).
+  // A zero term makes its pole removable: the residual is then finite at that end, and a point on
+  // an axis or a principal plane (a concentric, aligned pair) has fewer roots, not none.
   const double gap_mid = gap[N - 2];
   const double term_a = std::abs(a[N - 1] * q[N - 1]), term_b = std::abs(a[N - 2] * q[N - 2]);
-  if (!(gap_mid > 0.0 && term_a > 0.0 && term_b > 0.0 && term_a + term_b < gap_mid)) return count;
+  if (!(gap_mid > 0.0 && term_a + term_b < gap_mid)) return count;
+  if (term_a == 0.0) {
+    // No pole at 0: the residual decreases across the interval, one root if it ends below 0.
+    const double left_end = term_b > 0.0 ? -gap_mid + term_b : -gap_mid;
+    if (residual(left_end, nullptr) >= 0.0 && residual(0.0, nullptr) < 0.0) {
+      emit_delta(bracketed_root(left_end, 0.0, true));
+    }
+    return count;
+  }
   const double share_a = std::cbrt(term_a * term_a), share_b = std::cbrt(term_b * term_b);
   if (!(std::pow(share_a + share_b, 1.5) < gap_mid)) return count;
   // Minimum of the residual: Newton on its increasing derivative, from the minimiser of the two
@@ -191,10 +201,11 @@ int point_ellipsoid_normals(const Eigen::Matrix<double, N, 1>& alpha,
   const double bottom = x;
   if (residual(bottom, nullptr) < 0.0) {
     // Each side: the pole term alone reaches 1 at -gap_mid + B (left) and -A (right), so the
-    // residual is >= 0 there; the pole itself when that point is past the bottom.
+    // residual is >= 0 there; the pole itself when that point is past the bottom. Without the
+    // left pole (B = 0) the residual may stay below 0 up to -gap_mid: no left root.
     const double near_left = -gap_mid + term_b < bottom ? -gap_mid + term_b : -gap_mid;
     const double near_right = -term_a > bottom ? -term_a : 0.0;
-    emit_delta(bracketed_root(near_left, bottom, true));
+    if (term_b > 0.0 || residual(near_left, nullptr) >= 0.0) emit_delta(bracketed_root(near_left, bottom, true));
     emit_delta(bracketed_root(bottom, near_right, false));
   }
   return count;

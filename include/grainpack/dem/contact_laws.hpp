@@ -264,6 +264,36 @@ inline double hertz_contact_duration(double effective_mass, double effective_rad
                           0.2);
 }
 
+/// Deepest overlap of an elastic Hertz impact at normal speed v:
+/// delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985, Sec. 11.4). Damping only lowers it.
+inline double hertz_impact_overlap(double effective_mass, double effective_radius,
+                                   double effective_youngs_modulus, double impact_speed) {
+  return std::pow(15.0 * effective_mass * impact_speed * impact_speed /
+                      (16.0 * effective_youngs_modulus * std::sqrt(effective_radius)),
+                  0.4);
+}
+
+/// The Young's modulus at which two like grains (volume-equivalent radius r, density rho, Poisson
+/// ratio nu) meeting at normal speed v overlap by `relative_overlap` of r at the deepest, with the
+/// Hertz law: hertz_impact_overlap inverted for m* = m / 2, R* = r / 2, E* = E / (2 (1 - nu^2)).
+/// A grain hitting a rigid wall at v overlaps 2^(-1/5) as deep, a damped impact less: so this is
+/// the softest modulus that keeps impacts up to v within the overlap. For a pour, v is the fall
+/// speed sqrt(2 g h) from the insertion height h. Throws std::invalid_argument out of range.
+inline double youngs_modulus_for_overlap(double radius, double density, double impact_speed,
+                                         double relative_overlap, double poisson_ratio = 0.3) {
+  constexpr const char* where = "youngs_modulus_for_overlap";
+  detail::require_positive(where, "radius", radius);
+  detail::require_positive(where, "density", density);
+  detail::require_positive(where, "impact_speed", impact_speed);
+  detail::require_in_range(where, "relative_overlap", relative_overlap, 1e-12, 1.0);
+  detail::require_in_range(where, "poisson_ratio", poisson_ratio, 0.0, 0.4999999);
+  const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  const double overlap = relative_overlap * radius;
+  const double effective = 15.0 * (0.5 * mass) * impact_speed * impact_speed /
+                           (16.0 * std::sqrt(0.5 * radius) * std::pow(overlap, 2.5));
+  return 2.0 * (1.0 - poisson_ratio * poisson_ratio) * effective;
+}
+
 /// Rayleigh time step pi R sqrt(rho / G) / (0.1631 nu + 0.8766), the time a Rayleigh wave takes
 /// to cross a sphere of radius R: the usual stability bound for Hertz contacts (Thornton; Li,
 /// Xu & Thornton 2005, Powder Technol. 160:219). Use a fraction (0.1-0.3) of it.

@@ -13,6 +13,12 @@
 
 namespace grainpack::detail {
 
+/// What to change when an overlap passes WorldDef::max_overlap.
+inline constexpr const char* overlap_remedy =
+    ". The contacts are too soft for the impact speeds or loads: raise Material::youngs_modulus "
+    "(youngs_modulus_for_overlap gives it for a target overlap and impact speed, e.g. the fall speed "
+    "sqrt(2 g h) of a pour from height h), or insert lower or slower; WorldDef::max_overlap raises the limit";
+
 [[noreturn, gnu::noinline, gnu::cold]] inline void particle_blow_up(std::size_t step, std::size_t id,
                                                                     const std::string& what) {
   throw std::runtime_error("World::step: blow-up at step " + std::to_string(step) + ": particle " +
@@ -23,7 +29,10 @@ namespace grainpack::detail {
                                                                       double dt, double bounding, double limit) {
   particle_blow_up(step, id,
                    "runs away at " + to_text(speed) + " m/s, " + to_text(speed * dt / bounding) +
-                       " of its bounding radius per step (limit " + to_text(limit) + ")");
+                       " of its bounding radius per step (limit " + to_text(limit) +
+                       "). The time step is too long for the contact stiffness: lower WorldDef::time_step "
+                       "(0 picks 0.2 of the Rayleigh step) or Material::youngs_modulus; "
+                       "WorldDef::max_step_displacement raises the limit");
 }
 
 [[noreturn, gnu::noinline, gnu::cold]] inline void pair_overlap_blow_up(std::size_t step, std::size_t id_a,
@@ -31,7 +40,8 @@ namespace grainpack::detail {
                                                                         double limit) {
   throw std::runtime_error("World::step: blow-up at step " + std::to_string(step) + ": particles " +
                            std::to_string(id_a) + " and " + std::to_string(id_b) + " overlap by " +
-                           to_text(relative) + " of the smaller equivalent radius (limit " + to_text(limit) + ")");
+                           to_text(relative) + " of the smaller equivalent radius (limit " + to_text(limit) + ")" +
+                           overlap_remedy);
 }
 
 [[noreturn, gnu::noinline, gnu::cold]] inline void unresolved_contact(std::size_t step, std::size_t id_a,
@@ -49,7 +59,8 @@ namespace grainpack::detail {
                                                                         double limit) {
   throw std::runtime_error("World::step: blow-up at step " + std::to_string(step) + ": particle " +
                            std::to_string(id) + " overlaps wall " + std::to_string(wall) + " by " +
-                           to_text(relative) + " of its equivalent radius (limit " + to_text(limit) + ")");
+                           to_text(relative) + " of its equivalent radius (limit " + to_text(limit) + ")" +
+                           overlap_remedy);
 }
 
 }  // namespace grainpack::detail
