@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -10,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/io/checkpoint.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/insertion.hpp"
@@ -235,4 +237,150 @@ TEST_CASE("Checkpoint: damaged files are rejected with the file named", "[io][ch
                     Catch::Contains("such.gpck"));
   // The intact file still loads after all this.
   CHECK(load_checkpoint<World<Sphere>>(good).size() == 2);
+}
+
+namespace test_checkpoint {
+
+namespace fs = std::filesystem;
+
+using Concrete = World<Sphere, Ellipsoid, ConvexPolyhedron>;
+
+/// Spheres (tag 1), gravel ellipsoids (tag 2) and the nine Table-2 polyhedra (tag 3; scaled()
+/// copies, whose face planes a rebuild from the vertices would not reproduce) falling into a
+/// walled box with friction and rolling resistance.
+Concrete concrete_scene() {
+  const Container box{Vec3::Zero(), Vec3(10e-3, 10e-3, 16e-3)};
+  Concrete world(WorldDef{.local_damping = 0.02}, {Material{2650.0, 1e7, 0.3, 0.5, 0.5, 0.05}});
+  world.add_walls(container_walls(box));
+  Rng rng(21);
+  const Grading grading = uniform_by_volume(1.5e-3, 2.5e-3);
+  const InsertionOptions falling{.velocity = Vec3(0.0, 0.0, -0.4)};
+  const auto tag_all = [&](const InsertionResult& placed, std::uint32_t tag) {
+    for (const std::size_t id : placed.ids) world.set_tag(id, tag);
+  };
+  tag_all(insert_random(world, box, sample_particles(sphere_set(), grading, 10, rng), rng, falling), 1);
+  tag_all(insert_random(world, box, sample_particles(gravel_ellipsoid_set(), grading, 10, rng), rng, falling), 2);
+  tag_all(insert_random(world, box,
+                        sample_particles(nine_polyhedra_set(Table2Column::revised), grading, 20, rng), rng,
+                        falling),
+          3);
+  return world;
+}
+
+constexpr std::size_t steps_before = 300;
+constexpr std::size_t steps_after = 300;
+
+/// FNV-1a of every bit of the dynamic state (positions, orientations, velocities, contact
+/// history, counters), as save_state writes it.
+std::uint64_t state_hash(const Concrete& world) {
+  const std::vector<unsigned char> bytes = state_bytes(world);
+  return detail::fnv1a64(bytes.data(), bytes.size());
+}
+
+void write_number(const fs::path& path, std::uint64_t value) {
+  std::ofstream out(path);
+  out << value << '\n';
+}
+std::uint64_t read_number(const fs::path& path) {
+  std::ifstream in(path);
+  std::uint64_t value = 0;
+  in >> value;
+  return value;
+}
+
+/// The directory the parent test hands to the restart processes below.
+fs::path restart_directory() {
+  const char* dir = std::getenv("GRAINPACK_RESTART_DIR");
+  REQUIRE(dir != nullptr);
+  return fs::path(dir);
+}
+
+/// Runs this test executable again with only the (hidden) test case `name`; true on success.
+bool run_in_new_process(const std::string& name) {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  const std::string command = "'" + self.string() + "' '" + name + "' > /dev/null";
+  return std::system(command.c_str()) == 0;
+}
+
+}  // namespace test_checkpoint
+
+TEST_CASE("Checkpoint: a mixed scene loaded into a fresh World continues bit for bit",
+          "[io][checkpoint]") {
+  using namespace test_checkpoint;
+  TemporaryDirectory dir("fresh_world");
+  const fs::path file = dir.path / "concrete.gpck";
+  Concrete original = concrete_scene();
+  original.step(steps_before);
+  save_checkpoint(file, original);
+  std::size_t inexact = 99;
+  Concrete loaded = load_checkpoint<Concrete>(file, inexact);
+  CHECK(inexact == 0);
+  REQUIRE(state_bytes(loaded) == state_bytes(original));
+  original.step(steps_after);
+  loaded.step(steps_after);
+  REQUIRE(original.particles<ConvexPolyhedron>().size() == 20);
+  REQUIRE(original.contact_count() > 0);
+  CHECK(state_hash(loaded) == state_hash(original));
+  for (std::size_t id = 0; id < original.size(); ++id) {
+    CHECK(loaded.pose(id).position == original.pose(id).position);
+    CHECK(loaded.pose(id).orientation.coeffs() == original.pose(id).orientation.coeffs());
+    CHECK(loaded.velocity(id) == original.velocity(id));
+  }
+}
+
+TEST_CASE("Checkpoint: tags survive add, step, save and load", "[io][checkpoint]") {
+  using namespace test_checkpoint;
+  TemporaryDirectory dir("tags");
+  const fs::path file = dir.path / "tags.gpck";
+  Concrete world = concrete_scene();
+  world.add(Sphere(1e-3), Pose{Vec3(5e-3, 5e-3, 14e-3)}, Vec3::Zero(), Vec3::Zero(), 0, 4'000'000'000u);
+  world.step(50);
+  save_checkpoint(file, world);
+  const Concrete loaded = load_checkpoint<Concrete>(file);
+  REQUIRE(loaded.size() == world.size());
+  std::size_t tagged[5] = {};
+  for (std::size_t id = 0; id < world.size(); ++id) {
+    CHECK(loaded.tag(id) == world.tag(id));
+    const std::uint32_t tag = world.tag(id);
+    ++tagged[tag == 4'000'000'000u ? 4 : tag];
+  }
+  CHECK(tagged[0] == 0);
+  CHECK(tagged[1] == 10);
+  CHECK(tagged[2] == 10);
+  CHECK(tagged[3] == 20);
+  CHECK(tagged[4] == 1);
+  // The tag belongs to the particle, not to its slot: each type's set lists its own.
+  for (const std::uint32_t tag : loaded.particles<ConvexPolyhedron>().tag) CHECK(tag == 3);
+  CHECK_THROWS_AS(world.tag(world.size()), std::invalid_argument);
+}
+
+// The two halves of the restart below, each run in its own process by it (hidden: never run
+// on their own).
+TEST_CASE("Checkpoint restart process: write", "[.][restart_process]") {
+  using namespace test_checkpoint;
+  const fs::path dir = restart_directory();
+  Concrete world = concrete_scene();
+  world.step(steps_before);
+  save_checkpoint(dir / "run.gpck", world);
+  world.step(steps_after);
+  write_number(dir / "written.hash", state_hash(world));
+}
+TEST_CASE("Checkpoint restart process: load", "[.][restart_process]") {
+  using namespace test_checkpoint;
+  const fs::path dir = restart_directory();
+  Concrete world = load_checkpoint<Concrete>(dir / "run.gpck");
+  world.step(steps_after);
+  write_number(dir / "loaded.hash", state_hash(world));
+}
+
+TEST_CASE("Checkpoint: a restart in a new process continues bit for bit", "[io][checkpoint]") {
+  using namespace test_checkpoint;
+  TemporaryDirectory dir("new_process");
+  REQUIRE(::setenv("GRAINPACK_RESTART_DIR", dir.path.c_str(), 1) == 0);
+  REQUIRE(run_in_new_process("Checkpoint restart process: write"));
+  REQUIRE(run_in_new_process("Checkpoint restart process: load"));
+  const std::uint64_t written = read_number(dir.path / "written.hash");
+  const std::uint64_t loaded = read_number(dir.path / "loaded.hash");
+  CHECK(written != 0);
+  CHECK(loaded == written);
 }

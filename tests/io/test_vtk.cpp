@@ -27,6 +27,8 @@ struct VtpContent {
   std::vector<double> coordinates, volume, diameter, velocity;
   std::vector<std::int64_t> connectivity, offsets, particle_id;
   std::vector<std::int32_t> shape_type;
+  std::vector<std::uint32_t> tag;
+  std::string text;
 };
 
 template <class T>
@@ -78,6 +80,7 @@ VtpContent read_vtp(const std::filesystem::path& path) {
   const test_xml::Element& cells = piece.at("CellData");
   c.particle_id = decode<std::int64_t>(named(cells, "particle_id"), appended, "Int64");
   c.shape_type = decode<std::int32_t>(named(cells, "shape_type"), appended, "Int32");
+  c.tag = decode<std::uint32_t>(named(cells, "tag"), appended, "UInt32");
   c.volume = decode<double>(named(cells, "volume"), appended, "Float64");
   c.diameter = decode<double>(named(cells, "equivalent_diameter"), appended, "Float64");
   c.velocity = decode<double>(named(cells, "velocity"), appended, "Float64");
@@ -85,6 +88,7 @@ VtpContent read_vtp(const std::filesystem::path& path) {
   c.coordinates = decode<double>(piece.at("Points").at("DataArray"), appended, "Float64");
   c.connectivity = decode<std::int64_t>(named(piece.at("Polys"), "connectivity"), appended, "Int64");
   c.offsets = decode<std::int64_t>(named(piece.at("Polys"), "offsets"), appended, "Int64");
+  c.text = text;
   return c;
 }
 
@@ -106,6 +110,7 @@ TEST_CASE("VTK: a .vtp file parses back to the particles' meshes and cell data",
   CHECK(ascii.offsets == raw.offsets);
   CHECK(ascii.particle_id == raw.particle_id);
   CHECK(ascii.shape_type == raw.shape_type);
+  CHECK(ascii.tag == raw.tag);
   CHECK(ascii.volume == raw.volume);
   CHECK(ascii.velocity == raw.velocity);
 
@@ -139,14 +144,15 @@ TEST_CASE("VTK: a .vtp file parses back to the particles' meshes and cell data",
     if constexpr (grainpack::Polytope<S>) {
       CHECK(volume == Approx(shape.volume()).epsilon(1e-12));  // exact faces, moved by the pose
     } else {
-      // Inscribed mesh at R/4: a few percent low, never high.
+      // Inscribed, refined until at most VtkOptions::max_volume_error (0.5%) low.
       CHECK(volume < shape.volume());
-      CHECK(volume > 0.95 * shape.volume());
+      CHECK(volume >= 0.995 * shape.volume());
     }
     const std::size_t k = cell_of[id];
     CHECK(c.volume[k] == shape.volume());
     CHECK(c.diameter[k] == Approx(std::cbrt(6.0 * shape.volume() / std::numbers::pi)));
     CHECK(c.shape_type[k] == static_cast<std::int32_t>(r.shape_type));
+    CHECK(c.tag[k] == r.tag);
     CHECK(Vec3(c.velocity[3 * k], c.velocity[3 * k + 1], c.velocity[3 * k + 2]) == r.velocity);
   });
 }
@@ -175,12 +181,13 @@ TEST_CASE("VTK: a series lists its frames in a .pvd collection and meshes each s
 }
 
 TEST_CASE("VTK: thousands of equal particles are tessellated once", "[io][vtk]") {
-  // 2000 spheres of one radius: one tessellation (80 triangles at element size R), placed 2000
-  // times.
+  // 2000 spheres of one radius: one tessellation (80 triangles at element size R, its volume
+  // allowed to be far off), placed 2000 times.
   grainpack::PackedStructure<grainpack::Sphere> many;
   for (int n = 0; n < 2000; ++n) many.add(grainpack::Sphere(0.4), {Vec3(n % 20, (n / 20) % 10, n / 200), Eigen::Quaterniond::Identity()});
   const io_test::ScratchDirectory dir("vtk_many");
-  grainpack::VtkSeries<grainpack::Sphere> series(dir.path(), "many", {.mesh = {.relative_element_size = 1.0}});
+  grainpack::VtkSeries<grainpack::Sphere> series(dir.path(), "many",
+                                                  {.mesh = {.relative_element_size = 1.0}, .max_volume_error = 0.9});
   series.write(many, 0.0);
   CHECK(series.meshed_shapes() == 1);
   const VtpContent c = read_vtp(dir / "many_000000.vtp");
@@ -198,4 +205,46 @@ TEST_CASE("VTK: file errors name the path", "[io][vtk]") {
   const io_test::ScratchDirectory dir("vtk_errors");
   using Series = grainpack::VtkSeries<grainpack::Sphere>;
   CHECK_THROWS_AS(Series(dir.path(), "a/b"), std::invalid_argument);
+}
+
+TEST_CASE("VTK: gravel surfaces enclose their grain's volume to within 0.5%", "[io][vtk]") {
+  // A needle, a disc and a near-sphere (semi-axes in m), each with its own tag.
+  const grainpack::Ellipsoid grains[] = {grainpack::Ellipsoid(4e-3, 1.2e-3, 0.5e-3),
+                                         grainpack::Ellipsoid(4e-3, 4e-3, 0.6e-3),
+                                         grainpack::Ellipsoid(4e-3, 3.8e-3, 3.6e-3)};
+  grainpack::PackedStructure<grainpack::Ellipsoid> gravel;
+  for (std::uint32_t n = 0; n < 3; ++n) {
+    gravel.add(grains[n], {Vec3(0.01 * n, 0.0, 0.0), Eigen::Quaterniond(0.6, 0.0, 0.8, 0.0)}, Vec3::Zero(), 10 + n);
+  }
+  const io_test::ScratchDirectory dir("vtk_volume");
+  grainpack::write_vtp(dir / "gravel.vtp", gravel);
+  const VtpContent c = read_vtp(dir / "gravel.vtp");
+  CHECK(c.text.find("<!-- grainpack particle surfaces; units: SI (length m,") != std::string::npos);
+  CHECK(c.text.find("within VtkOptions::max_volume_error (0.5% by default)") != std::string::npos);
+  std::map<std::int64_t, grainpack::TriangleMesh> by_particle;
+  for (std::size_t k = 0; k < c.polys; ++k) {
+    const auto id = c.particle_id[k];
+    CHECK(static_cast<std::int64_t>(c.tag[k]) == 10 + id);
+    grainpack::TriangleMesh& m = by_particle[id];
+    std::array<int, 3> t;
+    for (int v = 0; v < 3; ++v) {
+      const auto p = static_cast<std::size_t>(c.connectivity[3 * k + v]);
+      m.vertices.emplace_back(c.coordinates[3 * p], c.coordinates[3 * p + 1], c.coordinates[3 * p + 2]);
+      t[v] = static_cast<int>(m.vertices.size()) - 1;
+    }
+    m.triangles.push_back(t);
+  }
+  REQUIRE(by_particle.size() == 3);
+  for (std::int64_t id = 0; id < 3; ++id) {
+    const double exact = grains[id].volume();
+    const double meshed = grainpack::enclosed_volume(by_particle[id]);
+    INFO("grain " << id << ": mesh volume error " << 100.0 * (1.0 - meshed / exact) << "%, "
+                  << by_particle[id].triangles.size() << " triangles");
+    CHECK(meshed <= exact);
+    CHECK(meshed >= (1.0 - 0.005) * exact);
+    // The default element size alone (R/4) misses by more, so the refinement did the work.
+    const double coarse = grainpack::enclosed_volume(grainpack::tessellate(grains[id], 0.25 * grains[id].bounding_radius()));
+    CHECK(coarse < (1.0 - 0.005) * exact);
+  }
+  CHECK_THROWS_AS(grainpack::write_vtp(dir / "bad.vtp", gravel, {.max_volume_error = 0.0}), std::invalid_argument);
 }

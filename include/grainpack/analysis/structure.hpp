@@ -39,8 +39,8 @@ namespace grainpack {
 
 /// The particles of one shape type, as parallel spans (structure of arrays, as the World keeps
 /// them). World frame; `orientations` are unit quaternions body -> world, body origin at the
-/// centroid. `velocities` and `ids` may be empty: velocities are then zero and ids are given in
-/// order across the types of the StructureView (first type first).
+/// centroid. `velocities`, `ids` and `tags` may be empty: velocities and tags are then zero and
+/// ids are given in order across the types of the StructureView (first type first).
 template <Shape S>
 struct ParticleSpan {
   std::span<const S> shapes;
@@ -48,6 +48,7 @@ struct ParticleSpan {
   std::span<const Eigen::Quaterniond> orientations;
   std::span<const Vec3> velocities{};
   std::span<const std::size_t> ids{};
+  std::span<const std::uint32_t> tags{};  ///< the host's kind or class id of each particle
 
   std::size_t size() const { return shapes.size(); }
   Pose pose(std::size_t i) const { return Pose{positions[i], orientations[i]}; }
@@ -61,6 +62,7 @@ struct ParticleRecord {
   std::size_t shape_type = 0;  ///< index of the shape type in the structure's type list
   Pose pose;
   Vec3 velocity = Vec3::Zero();
+  std::uint32_t tag = 0;     ///< the particle's kind or class id (World::add's tag)
 };
 
 /// A packed structure of particles of the shape types `Shapes...`, viewed (not owned) through
@@ -92,6 +94,7 @@ class StructureView {
       check(set.orientations.size(), "orientations", false);
       check(set.velocities.size(), "velocities", true);
       check(set.ids.size(), "ids", true);
+      check(set.tags.size(), "tags", true);
       offsets_[type] = offset;
       offset += n;
     });
@@ -167,6 +170,7 @@ class StructureView {
     r.shape_type = type;
     r.pose = set.pose(i);
     r.velocity = set.velocity(i);
+    r.tag = set.tags.empty() ? 0 : set.tags[i];
     return r;
   }
 
@@ -195,11 +199,12 @@ class PackedStructure {
   /// The periodic cell of the structure, if any.
   PeriodicDomain domain{};
 
-  /// Adds a particle of `shape` placed by `pose` (its quaternion is normalised); returns its id.
-  /// Throws std::invalid_argument for a non-finite pose or velocity.
+  /// Adds a particle of `shape` placed by `pose` (its quaternion is normalised) with the kind or
+  /// class id `tag`; returns its id. Throws std::invalid_argument for a non-finite pose or
+  /// velocity.
   template <class S>
     requires(count_of<std::remove_cvref_t<S>> == 1)
-  std::size_t add(S&& shape, const Pose& pose, const Vec3& velocity = Vec3::Zero()) {
+  std::size_t add(S&& shape, const Pose& pose, const Vec3& velocity = Vec3::Zero(), std::uint32_t tag = 0) {
     using T = std::remove_cvref_t<S>;
     if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() ||
         !(pose.orientation.norm() > 0.0) || !velocity.allFinite()) {
@@ -212,6 +217,7 @@ class PackedStructure {
     store.orientations.push_back(pose.orientation.normalized());
     store.velocities.push_back(velocity);
     store.ids.push_back(next_id_);
+    store.tags.push_back(tag);
     return next_id_++;
   }
 
@@ -231,7 +237,8 @@ class PackedStructure {
     std::vector<Eigen::Quaterniond> orientations;
     std::vector<Vec3> velocities;
     std::vector<std::size_t> ids;
-    ParticleSpan<S> span() const { return {shapes, positions, orientations, velocities, ids}; }
+    std::vector<std::uint32_t> tags;
+    ParticleSpan<S> span() const { return {shapes, positions, orientations, velocities, ids, tags}; }
   };
   std::tuple<Store<Shapes>...> stores_;
   std::size_t next_id_ = 0;

@@ -42,6 +42,7 @@ struct ParticleSet {
   std::vector<double> contact_radius;             ///< volume-equivalent radius, m (Hertz R, rolling)
   std::vector<std::uint32_t> material;
   std::vector<std::size_t> id;                    ///< the id add() returned
+  std::vector<std::uint32_t> tag;                 ///< the host's kind or class id, 0 by default
 
   std::size_t size() const { return position.size(); }
 };
@@ -51,7 +52,8 @@ struct ParticleSet {
 /// unless the shape has a positive volume and bounding radius.
 template <Shape S, class T>
 void append_particle(ParticleSet<S>& set, T&& shape, const Pose& pose, const Vec3& velocity,
-                     const Vec3& angular_velocity, std::uint32_t material, double density, std::size_t id) {
+                     const Vec3& angular_velocity, std::uint32_t material, double density, std::size_t id,
+                     std::uint32_t tag = 0) {
   constexpr const char* where = "World::add";
   const double volume = detail::require_positive(where, "shape volume", shape.volume());
   const double bounding = detail::require_positive(where, "shape bounding_radius", shape.bounding_radius());
@@ -74,6 +76,7 @@ void append_particle(ParticleSet<S>& set, T&& shape, const Pose& pose, const Vec
   set.contact_radius.push_back(std::cbrt(3.0 * volume / (4.0 * std::numbers::pi)));
   set.material.push_back(material);
   set.id.push_back(id);
+  set.tag.push_back(tag);
 }
 
 }  // namespace grainpack

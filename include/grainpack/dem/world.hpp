@@ -107,11 +107,13 @@ class World {
   }
 
   /// Adds a particle of `shape` (one of Shapes...) with its centroid at pose.position, made of
-  /// `material`; returns its id. Mass and inertia follow from the material density.
+  /// `material` and carrying the host's `tag` (a kind or class id, kept in checkpoints and
+  /// written by every writer); returns its id. Mass and inertia follow from the material density.
   template <class S>
     requires(count_of<std::remove_cvref_t<S>> == 1)
   std::size_t add(S&& shape, const Pose& pose, const Vec3& velocity = Vec3::Zero(),
-                  const Vec3& angular_velocity = Vec3::Zero(), std::uint32_t material = 0) {
+                  const Vec3& angular_velocity = Vec3::Zero(), std::uint32_t material = 0,
+                  std::uint32_t tag = 0) {
     using T = std::remove_cvref_t<S>;
     constexpr const char* where = "World::add";
     check_material(material, where);
@@ -124,7 +126,7 @@ class World {
     }
     auto& set = std::get<type_index<T>>(sets_);
     append_particle(set, std::forward<S>(shape), pose, velocity, angular_velocity, material,
-                    materials_[material].density, where_.size());
+                    materials_[material].density, where_.size(), tag);
     const std::size_t id = where_.size();
     where_.push_back({static_cast<std::uint32_t>(type_index<T>),
                       static_cast<std::uint32_t>(set.size() - 1)});
@@ -180,6 +182,16 @@ class World {
     Vec3 f;
     visit(id, [&](const auto& set, std::size_t i) { f = set.force[i]; });
     return f;
+  }
+  /// The tag given to add().
+  std::uint32_t tag(std::size_t id) const {
+    std::uint32_t t = 0;
+    visit(id, [&](const auto& set, std::size_t i) { t = set.tag[i]; });
+    return t;
+  }
+  /// Changes a particle's tag (e.g. for particles a packing protocol added).
+  void set_tag(std::size_t id, std::uint32_t tag) {
+    visit_mutable(id, [&](auto& set, std::size_t i) { set.tag[i] = tag; });
   }
   double mass(std::size_t id) const {
     double m = 0.0;
@@ -463,13 +475,14 @@ class World {
       ar(set.angular_momentum), ar(set.force), ar(set.torque);
       ar.shapes(set.shape);
       ar(set.inverse_mass), ar(set.inverse_moments), ar(set.principal_to_body);
-      ar(set.bounding_radius), ar(set.contact_radius), ar(set.material), ar(set.id);
+      ar(set.bounding_radius), ar(set.contact_radius), ar(set.material), ar(set.id), ar(set.tag);
       ar.check_sizes(set.size(), {set.orientation.size(), set.velocity.size(),
                                   set.angular_velocity.size(), set.angular_momentum.size(),
                                   set.force.size(), set.torque.size(), set.shape.size(),
                                   set.inverse_mass.size(), set.inverse_moments.size(),
                                   set.principal_to_body.size(), set.bounding_radius.size(),
-                                  set.contact_radius.size(), set.material.size(), set.id.size()});
+                                  set.contact_radius.size(), set.material.size(), set.id.size(),
+                                  set.tag.size()});
     });
     ar.sequence(self.where_, [&](auto& at) { ar(at.type), ar(at.index); });
     for (std::size_t k = 0; k < self.cache_.pairs.size(); ++k) {

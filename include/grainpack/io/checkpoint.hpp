@@ -37,9 +37,10 @@
 // time, step, counters) plus any protocol state and random generators, so that a restarted run
 // continues bit for bit.
 //
-// File format (version 1), little-endian:
+// File format (version 2), little-endian:
 //   offset  0  8 bytes  magic "GPCHKPT\0"
-//   offset  8  u32      format version (1)
+//   offset  8  u32      format version (2; version 1, before grain tags and exact polyhedra, is
+//                       refused with a message saying so)
 //   offset 12  u32      0 (reserved)
 //   offset 16  u64      payload length in bytes
 //   offset 24  u64      FNV-1a 64-bit hash of the payload
@@ -287,34 +288,38 @@ struct ShapeCodec<Ellipsoid> {
   }
 };
 
-/// Body-frame vertices and faces. Rebuilding recentres the vertices on the centroid, which can
-/// move them by an ulp (counted by CheckpointReader::inexact_shapes), and recomputes the face
-/// planes, which a scaled() copy carries over from its prototype: the rebuilt polyhedron is the
-/// same solid to rounding, not bit for bit. For a bit-for-bit restart of polyhedra use
-/// restore_checkpoint, which keeps the World's own polyhedra.
+/// Everything the polyhedron's construction rounded (ConvexPolyhedron::ExactData): body-frame
+/// vertices, faces, face planes and mass properties, as stored bits, so that the polyhedron read
+/// back is the written one bit for bit, in any process. Rebuilding from the vertices alone would
+/// recentre them and recompute the planes, an ulp off for most polyhedra.
 template <>
 struct ShapeCodec<ConvexPolyhedron> {
   static constexpr std::string_view name = "ConvexPolyhedron";
   static void write(CheckpointWriter& w, const ConvexPolyhedron& p) {
-    w(p.vertices());
-    w.u64(p.faces().size());
-    for (const auto& face : p.faces()) {
+    const ConvexPolyhedron::ExactData d = p.exact_data();
+    w(d.vertices);
+    w.u64(d.faces.size());
+    for (const auto& face : d.faces) {
       w.u64(face.size());
       for (int i : face) w.u32(static_cast<std::uint32_t>(i));
     }
+    w(d.face_normals), w(d.face_offsets), w(d.centroid_offset);
+    for (int k = 0; k < 9; ++k) w(d.unit_density_inertia(k));
+    w(d.volume), w(d.surface_area), w(d.bounding_radius);
   }
   static ConvexPolyhedron read(CheckpointReader& r) {
-    std::vector<Vec3> vertices;
-    r(vertices);
-    std::vector<std::vector<int>> faces(r.count(8));
-    for (auto& face : faces) {
+    ConvexPolyhedron::ExactData d;
+    r(d.vertices);
+    d.faces.resize(r.count(8));
+    for (auto& face : d.faces) {
       face.resize(r.count(4));
       for (int& i : face) i = static_cast<int>(r.u32());
     }
+    r(d.face_normals), r(d.face_offsets), r(d.centroid_offset);
+    for (int k = 0; k < 9; ++k) r(d.unit_density_inertia(k));
+    r(d.volume), r(d.surface_area), r(d.bounding_radius);
     try {
-      ConvexPolyhedron p(vertices, std::move(faces));
-      if (p.vertices() != vertices) r.note_inexact_shape();
-      return p;
+      return ConvexPolyhedron::from_exact_data(std::move(d));
     } catch (const std::invalid_argument& error) {
       r.fail(std::string("a polyhedron: ") + error.what());
     }
@@ -324,7 +329,7 @@ struct ShapeCodec<ConvexPolyhedron> {
 namespace detail {
 
 inline constexpr char checkpoint_magic[8] = {'G', 'P', 'C', 'H', 'K', 'P', 'T', '\0'};
-inline constexpr std::uint32_t checkpoint_version = 1;
+inline constexpr std::uint32_t checkpoint_version = 2;
 inline constexpr std::size_t checkpoint_header_size = 32;
 
 template <class W>
@@ -399,8 +404,13 @@ inline std::vector<unsigned char> checkpoint_payload(std::vector<unsigned char> 
   const std::uint64_t length = header.u64();
   const std::uint64_t stored_hash = header.u64();
   if (version != checkpoint_version) {
+    // Version 1 lacks the grain tags and stores polyhedra inexactly: reading it would silently
+    // tag every grain 0 and break the bit-for-bit restart, so it is refused.
     throw std::runtime_error("checkpoint " + file + ": format version " + std::to_string(version) +
-                             ", this build reads version " + std::to_string(checkpoint_version));
+                             ", this build reads version " + std::to_string(checkpoint_version) +
+                             (version == 1 ? " (version 1 has no grain tags and stores polyhedra "
+                                             "inexactly; write the checkpoint again with this build)"
+                                           : ""));
   }
   const std::size_t payload = bytes.size() - checkpoint_header_size;
   if (length != payload) {
@@ -589,8 +599,9 @@ void save_checkpoint(const std::filesystem::path& path, const World<Ws...>& worl
 }
 
 /// Reads a World of type W (World<Shapes...> with the stored shape types) and the `extra`
-/// objects, in the order they were saved. Shapes are rebuilt by their ShapeCodec: exact for
-/// Sphere and Ellipsoid; ConvexPolyhedron may differ by an ulp (counted in *inexact_shapes).
+/// objects, in the order they were saved. Shapes are rebuilt by their ShapeCodec, exactly for
+/// Sphere, Ellipsoid and ConvexPolyhedron, so that a fresh World in a new process continues bit
+/// for bit (a host codec may report inexact shapes, counted in *inexact_shapes).
 /// Throws std::runtime_error naming the file if it is missing, truncated, of another format
 /// version, fails its checksum, or does not match W and the extra objects.
 template <class W, class... Extra>

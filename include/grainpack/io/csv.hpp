@@ -3,13 +3,17 @@
 #pragma once
 
 // A packed structure as a CSV particle list, one row per particle:
-//   # grainpack particle list; length unit: mm; size: volume-equivalent diameter (6 V / pi)^(1/3)
-//   id,shape_type,shape,size[mm],x[mm],y[mm],z[mm],qw,qx,qy,qz,volume[mm^3],surface_area[mm^2]
-// Numbers are the shortest text that reads back as the same double (std::to_chars), so a
-// written file reads back exactly; quaternions are body -> world, unit, (w, x, y, z).
+//   # grainpack particle list; length unit: m; size: volume-equivalent diameter (6 V / pi)^(1/3)
+//   id,shape_type,shape,tag,size[m],x[m],y[m],z[m],qw,qx,qy,qz,volume[m^3],surface_area[m^2]
+// Lengths are SI metres, as in the World and every other writer of io/, unless the caller asks
+// for another unit (CsvOptions), which the header then names. `tag` is the particle's kind or
+// class id (World::add). Numbers are the shortest text that reads back as the same double
+// (std::to_chars), so a written file reads back exactly; quaternions are body -> world, unit,
+// (w, x, y, z). The reader also takes lists without the tag column (tags 0).
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <ostream>
 #include <string>
@@ -28,6 +32,7 @@ namespace grainpack {
 /// Options of the CSV particle list.
 struct CsvOptions {
   /// Unit label of lengths in the header (the numbers are the structure's, times length_scale).
+  /// Keep the default, SI metres, for files that sit next to VTK and mesh output (also metres).
   std::string length_unit = "m";
   /// Factor applied to every length (1000 writes a structure in m as mm). Finite, > 0.
   double length_scale = 1.0;
@@ -42,6 +47,7 @@ struct CsvParticle {
   std::size_t id = 0;
   std::size_t shape_type = 0;  ///< index of the shape type in the structure
   std::string shape;           ///< shape_type_name of the type
+  std::uint32_t tag = 0;       ///< kind or class id (0 in lists without the tag column)
   double size = 0.0;
   Vec3 position = Vec3::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
@@ -62,7 +68,7 @@ inline std::string csv_header(const CsvOptions& options) {
   const std::string& u = options.length_unit;
   std::string out = "# grainpack particle list; length unit: " + u + "; size: " +
                     std::string(name(options.size)) + "\n";
-  out += "id,shape_type,shape,size[" + u + "],x[" + u + "],y[" + u + "],z[" + u +
+  out += "id,shape_type,shape,tag,size[" + u + "],x[" + u + "],y[" + u + "],z[" + u +
          "],qw,qx,qy,qz,volume[" + u + "^3],surface_area[" + u + "^2]\n";
   return out;
 }
@@ -95,6 +101,8 @@ void write_particle_csv(std::ostream& out, const Source& source, const CsvOption
     detail::append_number(text, r.shape_type);
     text += ',';
     text += shape_type_name<S>();
+    text += ',';
+    detail::append_number(text, std::size_t{r.tag});
     for (const double v : {sizes.size[r.index] * s, r.pose.position.x() * s, r.pose.position.y() * s,
                            r.pose.position.z() * s, q.w(), q.x(), q.y(), q.z(),
                            sizes.volume[r.index] * s * s * s, sizes.surface_area[r.index] * s * s}) {
@@ -129,6 +137,7 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
   CsvParticleList list;
   std::size_t line_number = 0, begin = 0;
   bool have_columns = false;
+  std::size_t tag_column = 0;  // 3 in lists with the tag column, 0 (none) in older ones
   const auto fail = [&](const std::string& what) {
     throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
   };
@@ -156,6 +165,7 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
     if (!have_columns) {
       if (line.substr(0, 3) != "id,") fail("expected the column header 'id,shape_type,...'");
       have_columns = true;
+      if (line.find(",shape,tag,") != std::string_view::npos) tag_column = 3;
       continue;
     }
     std::vector<std::string_view> fields;
@@ -165,19 +175,29 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
-    if (fields.size() != 13) fail(std::to_string(fields.size()) + " fields; expected 13");
+    const std::size_t expected = tag_column != 0 ? 14 : 13;
+    if (fields.size() != expected) {
+      fail(std::to_string(fields.size()) + " fields; expected " + std::to_string(expected));
+    }
     CsvParticle p;
     if (!parse_number(fields[0], p.id)) fail("id '" + std::string(fields[0]) + "' is not a count");
     if (!parse_number(fields[1], p.shape_type)) fail("shape_type '" + std::string(fields[1]) + "' is not a count");
     p.shape = std::string(fields[2]);
+    if (tag_column != 0) {
+      if (!parse_number(fields[tag_column], p.tag)) {
+        fail("tag '" + std::string(fields[tag_column]) + "' is not an integer in [0, 4294967295]");
+      }
+      fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(tag_column));
+    }
+    const std::size_t shift = tag_column != 0 ? 1 : 0;  // field numbers in messages are the file's
     double v[10];
     for (int k = 0; k < 10; ++k) {
       if (!parse_number(fields[3 + k], v[k]) || !std::isfinite(v[k])) {
-        fail("field " + std::to_string(4 + k) + " '" + std::string(fields[3 + k]) + "' is not a finite number");
+        fail("field " + std::to_string(4 + shift + static_cast<std::size_t>(k)) + " '" + std::string(fields[3 + k]) + "' is not a finite number");
       }
     }
     for (const int k : {0, 8, 9}) {
-      if (!(v[k] > 0.0)) fail("field " + std::to_string(4 + k) + " '" + std::string(fields[3 + k]) + "' is not > 0");
+      if (!(v[k] > 0.0)) fail("field " + std::to_string(4 + shift + static_cast<std::size_t>(k)) + " '" + std::string(fields[3 + k]) + "' is not > 0");
     }
     p.size = v[0];
     p.position = Vec3(v[1], v[2], v[3]);
@@ -185,7 +205,7 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
     // The writer stores unit quaternions to full precision; 1e-6 also admits 7-digit text from
     // other tools, and a zero or garbage quaternion never reaches a pose as NaN.
     if (!(std::abs(p.orientation.norm() - 1.0) <= 1e-6)) {
-      fail("the quaternion (fields 8-11) has norm " + to_text(p.orientation.norm()) + "; expected 1");
+      fail("the quaternion (fields " + std::to_string(8 + shift) + "-" + std::to_string(11 + shift) + ") has norm " + to_text(p.orientation.norm()) + "; expected 1");
     }
     p.volume = v[8];
     p.surface_area = v[9];

@@ -9,7 +9,8 @@
 //
 // STL holds triangles only (no shared vertices); the reader merges vertices with identical
 // coordinates. Binary STL stores float32 coordinates (relative rounding 6e-8); ASCII STL and
-// OBJ are written with the shortest text that reads back as the same double.
+// OBJ are written with the shortest text that reads back as the same double. Lengths are the
+// structure's, SI metres for a World (stated in the OBJ comment and the binary STL header).
 
 #include <algorithm>
 #include <array>
@@ -80,6 +81,9 @@ StructureMesh structure_mesh(const Source& source, const MeshOptions& options = 
 enum class StlFormat { binary, ascii };
 
 namespace detail {
+
+/// Structures are written in their own lengths: SI metres for a World, as every writer of io/.
+inline constexpr std::string_view structure_length_unit = "length unit: m";
 
 inline void append_vector(std::string& out, const Vec3& v) {
   append_number(out, v.x());
@@ -221,7 +225,8 @@ template <StructureSource Source>
 void write_obj(const std::filesystem::path& path, const Source& source, const MeshOptions& options = {}) {
   const auto view = structure_of(source);
   mesh_cache_t<decltype(view)> cache(options);
-  std::string text = "# grainpack OBJ: " + std::to_string(view.size()) + " particles\n";
+  std::string text = "# grainpack OBJ: " + std::to_string(view.size()) + " particles; " +
+                     std::string(detail::structure_length_unit) + "\n";
   std::size_t offset = 0;
   for_each_particle_mesh(view, cache, [&](const TriangleMesh& body, const ParticleRecord& r) {
     const TriangleMesh placed = posed_mesh(body, r.pose);
@@ -243,7 +248,10 @@ template <StructureSource Source>
 void write_stl(const std::filesystem::path& path, const Source& source,
                StlFormat format = StlFormat::binary, const MeshOptions& options = {}) {
   const StructureMesh all = structure_mesh(source, options);
-  write_stl(path, all.mesh, format, "grainpack_structure");
+  // Binary STL's free header states the unit; ASCII STL has no place for it but the name.
+  write_stl(path, all.mesh, format,
+            format == StlFormat::binary ? "structure; " + std::string(detail::structure_length_unit)
+                                        : std::string("grainpack_structure"));
 }
 
 /// File formats for one file per particle.

@@ -115,7 +115,11 @@ SectionImageSummary write_section_svg(std::ostream& out, const Source& source, c
     text += '"';
   };
 
-  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
+  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                    "<!-- grainpack section; the scale bar's unit: structure lengths (SI metres for "
+                    "a World) times SvgOptions::length_scale = ";
+  detail::append_number(svg, options.length_scale);
+  svg += " -->\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"";
   detail::append_number(svg, options.width_px);
   svg += "\" height=\"";
   detail::append_number(svg, std::round(height_px * 100.0) / 100.0);

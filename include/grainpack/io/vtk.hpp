@@ -3,9 +3,11 @@
 #pragma once
 
 // Particle surfaces as VTK XML PolyData (.vtp), the format ParaView and VisIt read natively,
-// with per-particle cell data (particle_id, shape_type, volume, equivalent_diameter, velocity)
-// on every triangle of a particle, so ParaView can colour or threshold by them; and a time
-// series as numbered .vtp files listed in a ParaView Data (.pvd) collection.
+// with per-particle cell data (particle_id, shape_type, tag, volume, equivalent_diameter,
+// velocity) on every triangle of a particle, so ParaView can colour or threshold by them; and a
+// time series as numbered .vtp files listed in a ParaView Data (.pvd) collection. Units are SI
+// (lengths in m, volumes in m^3, velocities in m/s), as in the World and the CSV particle list;
+// each file says so in a comment after the XML declaration.
 //
 // Layout (VTK file formats, "XML File Formats", PolyData): one Piece with Points (Float64 x 3),
 // Polys (connectivity and offsets, Int64) and CellData. Encodings: ascii (readable, larger), or
@@ -13,9 +15,10 @@
 // machine's byte order, declared in byte_order): the exact bits, read and written without
 // number formatting (files are about as large as the ascii ones, whose shortest-form numbers
 // are short for the small integers of the connectivity).
-// Meshes are tessellated once per distinct shape (MeshCache) and placed by each pose; a
-// VtkSeries keeps its cache across frames.
+// Meshes are tessellated once per distinct shape and placed by each pose; a VtkSeries keeps its
+// meshes across frames.
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -24,10 +27,13 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -45,8 +51,14 @@ enum class VtkEncoding {
 };
 
 struct VtkOptions {
+  /// Element size of the surfaces; curved ones are refined further if max_volume_error asks.
   MeshOptions mesh{};
   VtkEncoding encoding = VtkEncoding::raw_appended;
+  /// Largest relative volume error of a curved surface (ellipsoids, spheres, host shapes): its
+  /// mesh is inscribed, so it encloses less than the grain, and is refined until the shortfall
+  /// is at most this, so that ParaView's integrals match the grains. Polytope surfaces are
+  /// exact. Allowed: (0, 1).
+  double max_volume_error = 0.005;
 };
 
 namespace detail {
@@ -110,9 +122,74 @@ class VtpBuilder {
   std::string appended_;
 };
 
+inline constexpr std::string_view vtk_units_comment =
+    "<!-- grainpack particle surfaces; units: SI (length m, volume m^3, velocity m/s); curved "
+    "surfaces enclose their grain's volume to within VtkOptions::max_volume_error (0.5% by "
+    "default), polytopes exactly -->\n";
+
 inline std::string_view byte_order() {
   return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
 }
+
+/// The output mesh of `shape`: MeshOptions' element size, then, for a curved shape, finer until
+/// the inscribed mesh encloses the shape's volume to within `max_volume_error`. Its error falls
+/// as size^2, so each round aims a little below the bound from the error just measured.
+template <Shape S>
+TriangleMesh vtk_mesh(const S& shape, const VtkOptions& options) {
+  const double radius = shape.bounding_radius();
+  const double smallest = min_element_size(shape);
+  double size = options.mesh.relative_element_size * radius;
+  if (Polytope<S> && !options.mesh.refine_polytopes) size = 4.0 * radius;  // edges <= 2 R
+  size = std::max(size, smallest);
+  TriangleMesh mesh = tessellate(shape, size);
+  if constexpr (Polytope<S>) return mesh;
+  double error = 0.0;
+  for (int round = 0; round < 12; ++round) {
+    error = std::abs(1.0 - enclosed_volume(mesh) / shape.volume());
+    if (error <= options.max_volume_error || size <= smallest) break;
+    size = std::max(smallest, size * std::clamp(std::sqrt(0.8 * options.max_volume_error / error), 0.2, 0.9));
+    mesh = tessellate(shape, size);
+  }
+  if (!(error <= options.max_volume_error)) {
+    throw std::runtime_error("write_vtp: the finest mesh of a " + std::string(shape_type_name<S>()) +
+                             " still misses its volume by " + to_text(100.0 * error) +
+                             "%, above VtkOptions::max_volume_error = " +
+                             to_text(100.0 * options.max_volume_error) + "%");
+  }
+  return mesh;
+}
+
+/// Output meshes of the shape types `Shapes...`, made once per distinct shape value.
+template <Shape... Shapes>
+class VtkMeshCache {
+ public:
+  explicit VtkMeshCache(const VtkOptions& options) : options_(options) {
+    require_positive("VtkOptions", "mesh.relative_element_size", options_.mesh.relative_element_size);
+    if (!(options_.max_volume_error > 0.0 && options_.max_volume_error < 1.0)) {
+      throw_invalid("VtkOptions", "max_volume_error", options_.max_volume_error, "(0, 1)");
+    }
+  }
+  template <class S>
+  const TriangleMesh& mesh(const S& shape) {
+    auto& meshes = std::get<Meshes<S>>(meshes_).by_shape;
+    std::string key = shape_fingerprint(shape);
+    const auto it = meshes.find(key);
+    if (it != meshes.end()) return it->second;
+    return meshes.emplace(std::move(key), vtk_mesh(shape, options_)).first->second;
+  }
+  /// Distinct shapes meshed so far, over all types.
+  std::size_t size() const {
+    return std::apply([](const auto&... m) { return (m.by_shape.size() + ...); }, meshes_);
+  }
+
+ private:
+  template <class S>
+  struct Meshes {
+    std::unordered_map<std::string, TriangleMesh> by_shape;
+  };
+  VtkOptions options_;
+  std::tuple<Meshes<Shapes>...> meshes_;
+};
 
 /// The .vtp text of a structure's particle surfaces.
 template <class View, class Cache>
@@ -120,6 +197,7 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
   std::vector<double> points;
   std::vector<std::int64_t> connectivity, offsets, particle_id;
   std::vector<std::int32_t> shape_type;
+  std::vector<std::uint32_t> tag;
   std::vector<double> volume, diameter, velocity;
   std::size_t point_count = 0, cell_count = 0;  // reserve once: large files, no regrowth
   view.for_each_particle([&](const auto& shape, const ParticleRecord&) {
@@ -131,6 +209,7 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
   connectivity.reserve(3 * cell_count);
   for (auto* v : {&offsets, &particle_id}) v->reserve(cell_count);
   shape_type.reserve(cell_count);
+  tag.reserve(cell_count);
   volume.reserve(cell_count);
   diameter.reserve(cell_count);
   velocity.reserve(3 * cell_count);
@@ -149,13 +228,16 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
       offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
       particle_id.push_back(static_cast<std::int64_t>(r.id));
       shape_type.push_back(static_cast<std::int32_t>(r.shape_type));
+      tag.push_back(r.tag);
       volume.push_back(v);
       diameter.push_back(d);
       velocity.insert(velocity.end(), {r.velocity.x(), r.velocity.y(), r.velocity.z()});
     }
   });
   VtpBuilder builder(encoding);
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"";
+  std::string xml = "<?xml version=\"1.0\"?>\n";
+  xml += vtk_units_comment;
+  xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"";
   xml += byte_order();
   xml += "\" header_type=\"UInt64\">\n<PolyData>\n<Piece NumberOfPoints=\"";
   append_number(xml, points.size() / 3);
@@ -164,6 +246,7 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
   xml += "\">\n<CellData Scalars=\"particle_id\" Vectors=\"velocity\">\n";
   builder.array(xml, "Int64", "particle_id", 1, particle_id);
   builder.array(xml, "Int32", "shape_type", 1, shape_type);
+  builder.array(xml, "UInt32", "tag", 1, tag);
   builder.array(xml, "Float64", "volume", 1, volume);
   builder.array(xml, "Float64", "equivalent_diameter", 1, diameter);
   builder.array(xml, "Float64", "velocity", 3, velocity);
@@ -183,9 +266,11 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
 template <StructureSource Source>
 void write_vtp(const std::filesystem::path& path, const Source& source, const VtkOptions& options = {}) {
   const auto view = structure_of(source);
-  mesh_cache_t<decltype(view)> cache(options.mesh);
-  detail::write_text_file("write_vtp", path, detail::vtp_text(view, cache, options.encoding),
-                          options.encoding == VtkEncoding::raw_appended);
+  const std::string text = [&]<Shape... Shapes>(const StructureView<Shapes...>& v) {
+    detail::VtkMeshCache<Shapes...> cache(options);
+    return detail::vtp_text(v, cache, options.encoding);
+  }(view);
+  detail::write_text_file("write_vtp", path, text, options.encoding == VtkEncoding::raw_appended);
 }
 
 /// A time series of particle surfaces for ParaView: `directory`/`base_name`_NNNNNN.vtp per
@@ -198,7 +283,7 @@ class VtkSeries {
   /// with a path separator, std::runtime_error if the directory cannot be created.
   VtkSeries(std::filesystem::path directory, std::string base_name, VtkOptions options = {})
       : directory_(std::move(directory)), base_name_(std::move(base_name)), options_(options),
-        cache_(options.mesh) {
+        cache_(options) {
     if (base_name_.empty() || base_name_.find_first_of("/\\") != std::string::npos) {
       detail::throw_invalid("VtkSeries", "base_name '" + base_name_ + "' must be a non-empty file name");
     }
@@ -251,7 +336,7 @@ class VtkSeries {
   std::filesystem::path directory_;
   std::string base_name_;
   VtkOptions options_;
-  StructureMeshCache<Shapes...> cache_;
+  detail::VtkMeshCache<Shapes...> cache_;
   std::vector<std::pair<double, std::string>> frames_;
 };
 

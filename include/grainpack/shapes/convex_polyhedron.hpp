@@ -209,6 +209,70 @@ class ConvexPolyhedron {
   /// Centroid in the frame of the input vertices or points: input = body + centroid_offset().
   Vec3 centroid_offset() const { return centroid_offset_; }
 
+  /// Everything construction rounds, for a bit-for-bit copy elsewhere (a checkpoint read in
+  /// another process): rebuilding from the vertices alone recentres them and recomputes the face
+  /// planes, which can come out an ulp off, and a scaled() copy keeps its prototype's planes.
+  struct ExactData {
+    std::vector<Vec3> vertices;  ///< body frame
+    std::vector<std::vector<int>> faces;
+    std::vector<Vec3> face_normals;
+    std::vector<double> face_offsets;
+    Vec3 centroid_offset = Vec3::Zero();
+    Mat3 unit_density_inertia = Mat3::Zero();
+    double volume = 0.0;
+    double surface_area = 0.0;
+    double bounding_radius = 0.0;
+  };
+  ExactData exact_data() const {
+    return {vertices_, faces_, face_normals_, face_offsets_, centroid_offset_,
+            inertia_, volume_, surface_area_, bounding_radius_};
+  }
+  /// The polyhedron whose exact_data() this is, bit for bit. Validated as the constructor
+  /// validates; the vertices must be centred on their centroid and the stored planes and mass
+  /// properties agree with those the vertices give (relative 1e-9): std::invalid_argument
+  /// otherwise.
+  static ConvexPolyhedron from_exact_data(ExactData data) {
+    constexpr std::string_view where = "ConvexPolyhedron::from_exact_data";
+    if (data.face_normals.size() != data.faces.size() || data.face_offsets.size() != data.faces.size()) {
+      detail::throw_invalid(where, "face_normals and face_offsets need one entry per face (" +
+                                       std::to_string(data.faces.size()) + ")");
+    }
+    ConvexPolyhedron p(data.vertices, std::move(data.faces));
+    const double length = p.bounding_radius_;
+    const auto agree = [&](double stored, double rebuilt, double tolerance, const char* what) {
+      if (!(std::abs(stored - rebuilt) <= tolerance)) {
+        detail::throw_invalid(where, std::string(what) + " " + detail::to_text(stored) +
+                                         " disagrees with the vertices' " + detail::to_text(rebuilt));
+      }
+    };
+    if (!data.centroid_offset.allFinite()) detail::throw_invalid(where, "the centroid offset is not finite");
+    for (int k = 0; k < 3; ++k) agree(0.0, p.centroid_offset_[k], 1e-9 * length, "body-frame centroid");
+    agree(data.volume, p.volume_, 1e-9 * p.volume_, "volume");
+    agree(data.surface_area, p.surface_area_, 1e-9 * p.surface_area_, "surface area");
+    agree(data.bounding_radius, p.bounding_radius_, 1e-9 * length, "bounding radius");
+    const double inertia_scale = p.inertia_.cwiseAbs().maxCoeff();
+    for (int k = 0; k < 9; ++k) {
+      agree(data.unit_density_inertia(k), p.inertia_(k), 1e-9 * inertia_scale, "inertia");
+    }
+    // Planes more loosely: a scaled() copy's come from its prototype, and a narrow face's normal
+    // is ill-conditioned.
+    for (std::size_t f = 0; f < p.faces_.size(); ++f) {
+      for (int k = 0; k < 3; ++k) agree(data.face_normals[f][k], p.face_normals_[f][k], 1e-6, "face normal");
+      agree(data.face_offsets[f], p.face_offsets_[f], 1e-6 * length, "face offset");
+    }
+    p.vertices_ = std::move(data.vertices);
+    p.face_normals_ = std::move(data.face_normals);
+    p.face_offsets_ = std::move(data.face_offsets);
+    p.centroid_offset_ = data.centroid_offset;
+    p.inertia_ = data.unit_density_inertia;
+    p.volume_ = data.volume;
+    p.surface_area_ = data.surface_area;
+    p.bounding_radius_ = data.bounding_radius;
+    p.validate_face_planes(p.validate());  // the stored planes hold the stored vertices
+    p.find_start_vertices();
+    return p;
+  }
+
   /// The polyhedron scaled by `factor` (finite, > 0) about the origin of the input frame, so
   /// the centroid offset scales too.
   ConvexPolyhedron scaled(double factor) const {
@@ -537,6 +601,11 @@ class ConvexPolyhedron {
       climb_list_.insert(climb_list_.end(), list.begin(), list.end());
       climb_begin_.push_back(static_cast<int>(climb_list_.size()));
     }
+    find_start_vertices();
+  }
+
+  // The axis-extreme vertices, where hill climbing starts.
+  void find_start_vertices() {
     start_vertices_.clear();
     for (int axis = 0; axis < 3; ++axis) {
       for (const double sign : {1.0, -1.0}) {

@@ -22,7 +22,8 @@ StructureView<Shapes...> structure_of(const World<Shapes...>& world) {
       std::tuple<ParticleSpan<Shapes>...>(ParticleSpan<Shapes>{
           world.template particles<Shapes>().shape, world.template particles<Shapes>().position,
           world.template particles<Shapes>().orientation,
-          world.template particles<Shapes>().velocity, world.template particles<Shapes>().id}...),
+          world.template particles<Shapes>().velocity, world.template particles<Shapes>().id,
+          world.template particles<Shapes>().tag}...),
       world.def().domain);
 }
 
