@@ -267,8 +267,19 @@ Concrete concrete_scene() {
   return world;
 }
 
-constexpr std::size_t steps_before = 300;
-constexpr std::size_t steps_after = 300;
+// Long enough that polyhedra touch each other before the save, so that their contact history
+// and the exact planes of the stored polyhedra both matter.
+constexpr std::size_t steps_before = 1200;
+constexpr std::size_t steps_after = 1200;
+
+/// Particle-particle contacts with a polyhedron (tag 3) in them.
+std::size_t polyhedron_contacts(const Concrete& world) {
+  std::size_t count = 0;
+  for (const ContactRecord& c : world.contacts()) {
+    if (!c.with_wall && (world.tag(c.first) == 3 || world.tag(c.second) == 3)) ++count;
+  }
+  return count;
+}
 
 /// FNV-1a of every bit of the dynamic state (positions, orientations, velocities, contact
 /// history, counters), as save_state writes it.
@@ -311,6 +322,7 @@ TEST_CASE("Checkpoint: a mixed scene loaded into a fresh World continues bit for
   const fs::path file = dir.path / "concrete.gpck";
   Concrete original = concrete_scene();
   original.step(steps_before);
+  REQUIRE(polyhedron_contacts(original) > 0);
   save_checkpoint(file, original);
   std::size_t inexact = 99;
   Concrete loaded = load_checkpoint<Concrete>(file, inexact);
@@ -319,7 +331,7 @@ TEST_CASE("Checkpoint: a mixed scene loaded into a fresh World continues bit for
   original.step(steps_after);
   loaded.step(steps_after);
   REQUIRE(original.particles<ConvexPolyhedron>().size() == 20);
-  REQUIRE(original.contact_count() > 0);
+  REQUIRE(polyhedron_contacts(original) > 0);
   CHECK(state_hash(loaded) == state_hash(original));
   for (std::size_t id = 0; id < original.size(); ++id) {
     CHECK(loaded.pose(id).position == original.pose(id).position);

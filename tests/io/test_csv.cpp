@@ -159,4 +159,15 @@ TEST_CASE("CSV: lists without the tag column still read, with tags 0", "[io][csv
               << "0,0,sphere,2,0,0,0,1,0,0,0,4.18,12.5\n";
   }
   CHECK_THROWS_WITH(grainpack::read_particle_csv(dir / "short_row.csv"), Catch::Contains("expected 14"));
+  // Field numbers in messages are the file's: x is field 6 with the tag column, 5 without.
+  {
+    std::ofstream bad_x(dir / "bad_x.csv");
+    bad_x << "id,shape_type,shape,tag,size[m],x[m],y[m],z[m],qw,qx,qy,qz,volume[m^3],surface_area[m^2]\n"
+          << "0,0,sphere,1,2,zero,0,0,1,0,0,0,4.18,12.5\n";
+    std::ofstream old_bad_x(dir / "old_bad_x.csv");
+    old_bad_x << "id,shape_type,shape,size[m],x[m],y[m],z[m],qw,qx,qy,qz,volume[m^3],surface_area[m^2]\n"
+              << "0,0,sphere,2,zero,0,0,1,0,0,0,4.18,12.5\n";
+  }
+  CHECK_THROWS_WITH(grainpack::read_particle_csv(dir / "bad_x.csv"), Catch::Contains("field 6 'zero'"));
+  CHECK_THROWS_WITH(grainpack::read_particle_csv(dir / "old_bad_x.csv"), Catch::Contains("field 5 'zero'"));
 }

@@ -189,15 +189,17 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
       }
       fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(tag_column));
     }
-    const std::size_t shift = tag_column != 0 ? 1 : 0;  // field numbers in messages are the file's
+    // Messages number the fields as the file has them (1-based, the tag column counted).
+    const int first = tag_column != 0 ? 5 : 4;  // the size field's number
+    const auto field = [&](int k) {
+      return "field " + std::to_string(first + k) + " '" + std::string(fields[3 + static_cast<std::size_t>(k)]) + "'";
+    };
     double v[10];
     for (int k = 0; k < 10; ++k) {
-      if (!parse_number(fields[3 + k], v[k]) || !std::isfinite(v[k])) {
-        fail("field " + std::to_string(4 + shift + static_cast<std::size_t>(k)) + " '" + std::string(fields[3 + k]) + "' is not a finite number");
-      }
+      if (!parse_number(fields[3 + k], v[k]) || !std::isfinite(v[k])) fail(field(k) + " is not a finite number");
     }
     for (const int k : {0, 8, 9}) {
-      if (!(v[k] > 0.0)) fail("field " + std::to_string(4 + shift + static_cast<std::size_t>(k)) + " '" + std::string(fields[3 + k]) + "' is not > 0");
+      if (!(v[k] > 0.0)) fail(field(k) + " is not > 0");
     }
     p.size = v[0];
     p.position = Vec3(v[1], v[2], v[3]);
@@ -205,7 +207,8 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
     // The writer stores unit quaternions to full precision; 1e-6 also admits 7-digit text from
     // other tools, and a zero or garbage quaternion never reaches a pose as NaN.
     if (!(std::abs(p.orientation.norm() - 1.0) <= 1e-6)) {
-      fail("the quaternion (fields " + std::to_string(8 + shift) + "-" + std::to_string(11 + shift) + ") has norm " + to_text(p.orientation.norm()) + "; expected 1");
+      fail("the quaternion (fields " + std::to_string(first + 4) + "-" + std::to_string(first + 7) + ") has norm " +
+           to_text(p.orientation.norm()) + "; expected 1");
     }
     p.volume = v[8];
     p.surface_area = v[9];
