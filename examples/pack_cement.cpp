@@ -71,14 +71,14 @@ int main(int argc, char** argv) {
     std::printf("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu\n", run.count, run.seed);
     const CompactionOptions compaction = settings.options();
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "um", 1e6);
+        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0);
     const CompactionResult& r = packed.compaction;
 
     // A section like Figure 7(a): grey grains on a light ground (the scale bar is black).
     SvgOptions svg;
     svg.particle_fill = "#808080";
     svg.particle_stroke = "#202020";
-    const examples::DenseAnalysis dense = examples::analyse_dense(world, r.container, 50 * um, 2.5 * um, run, "um", 1e6, svg);
+    const examples::DenseAnalysis dense = examples::analyse_dense(world, r.container, 50 * um, 2.5 * um, run, "m", 1.0, svg);
     history.write(run.out);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                 "reference cement 5.8, CV < 5% (Garboczi & Bullard)");
     summary.add("S-V fit S = a V^b (um)", format("a %.3f, b %.4f, R^2 %.4f", power.a, power.b, power.r_squared),
                 "NIST cement 133: 8.0, 0.64, 0.98");
-    examples::add_compaction_rows(summary, packed, dense, compaction, "um", 1e6,
+    examples::add_compaction_rows(summary, packed, dense, compaction, "m", 1.0,
                                   "octahedra, frictional: loose 0.52, dense 0.64 (Baker & Kudrolli 2010)");
     summary.add("wall time", format("%.1f s", wall));
     summary.write(run.out);

@@ -86,10 +86,10 @@ int main(int argc, char** argv) {
                 run.count, q, d_min, d_max, run.seed);
     const CompactionOptions compaction = settings.options();
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "mm", 1e3);
+        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0);
     const Container& box = packed.compaction.container;
     const examples::DenseAnalysis dense =
-        examples::analyse_dense(world, box, d_max * mm, 0.1 * d_min * mm, run, "mm", 1e3);
+        examples::analyse_dense(world, box, d_max * mm, 0.1 * d_min * mm, run, "m", 1.0);
     history.write(run.out);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     summary.add("shape proportions by volume, %", realised, "Table 2 revised: 5 5 5 10 10 15.5 15.5 17 17");
     summary.add("composite S-V fit a'", format("%.4f (CV %.2f%%)", composite.a_prime, 100.0 * composite.cv),
                 "crushed rock GR 6.13, LS 6.12 (Erdogan et al., Table 1)");
-    examples::add_compaction_rows(summary, packed, dense, compaction, "mm", 1e3,
+    examples::add_compaction_rows(summary, packed, dense, compaction, "m", 1.0,
                                   "tetrahedra / cubes / octahedra: loose 0.51-0.54, dense 0.64-0.67 (Baker & "
                                   "Kudrolli 2010)");
     summary.add("wall time", format("%.1f s", wall));

@@ -116,12 +116,12 @@ int main(int argc, char** argv) {
     const CompactionOptions compaction = settings.options();
     const MeshOptions coarse{.relative_element_size = 0.6};  // VTK: about 130 triangles a grain
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "mm", 1e3, coarse);
+        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0, coarse);
     const Container& box = packed.compaction.container;
     SvgOptions svg;
     svg.particle_fill = "#c8a878";
     const examples::DenseAnalysis dense =
-        examples::analyse_dense(world, box, 8 * mm, 0.4 * mm, run, "mm", 1e3, svg, coarse);
+        examples::analyse_dense(world, box, 8 * mm, 0.4 * mm, run, "m", 1.0, svg, coarse);
     history.write(run.out);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     summary.add("grains with a' in [5.95, 6.06]", format("%.1f%%", 100.0 * static_cast<double>(in_band) / n), "");
     summary.add("S-V fit S = a V^b (mm)", format("a %.3f, b %.4f", power.a, power.b), "IN 8.6, 0.62; AZ 9.1, 0.61");
     summary.add("mean sphericity", format("%.4f", sphericity_sum / n), "IN 0.80, AZ 0.81");
-    examples::add_compaction_rows(summary, packed, dense, compaction, "mm", 1e3,
+    examples::add_compaction_rows(summary, packed, dense, compaction, "m", 1.0,
                                   "ellipsoids 1.25:1:0.8, frictionless: 0.735 (Donev et al. 2004)");
     summary.add("wall time", format("%.1f s", wall));
     summary.write(run.out);

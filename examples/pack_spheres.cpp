@@ -75,10 +75,10 @@ int main(int argc, char** argv) {
     // Bonds: centroids closer than 1.2 d, the first minimum of the radial distribution.
     const auto poured_bonds = neighbor_pairs(poured, 1.2 * d);
     const double q6_poured = bond_order_parameter(poured, poured_bonds, 6);
-    examples::write_structure(run.out, "poured", poured, "mm", 1e3, coarse);
+    examples::write_structure(run.out, "poured", poured, "m", 1.0, coarse);
     Container bed = bed_box;
     bed.upper.z() = pour.bed_height;
-    const PackingProfile profile = examples::write_wall_profile(run.out, poured, bed, 0.05 * d, "mm", 1e3);
+    const PackingProfile profile = examples::write_wall_profile(run.out, poured, bed, 0.05 * d, "m", 1.0);
 
     // ---- (2) dense: frictionless spheres compacted in a periodic cube until jammed ----
     const Material frictionless{2650.0, 1e7, 0.3, 0.3, 0.0, 0.0};
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
     const auto dense_bonds = neighbor_pairs(dense, 1.2 * d);
     const double q6_dense = bond_order_parameter(dense, dense_bonds, 6);
     const CoordinationStatistics coordination = coordination_statistics(dense, dense.contacts());
-    examples::write_structure(run.out, "dense", dense, "mm", 1e3, coarse);
+    examples::write_structure(run.out, "dense", dense, "m", 1.0, coarse);
     history.write(run.out);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
