@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "grainpack/contact/cylinder_wall.hpp"
 #include "grainpack/contact/narrowphase.hpp"
 #include "grainpack/contact/plane.hpp"
 #include "grainpack/dem/contact_cache.hpp"
@@ -209,6 +210,14 @@ template <class SetA, class SetB>
   b.torque[e.b] += o.torque_b;
 }
 
+/// Effective radius of a particle of radius r inside a cylinder of radius R: Johnson's
+/// equivalent radius sqrt(R' R'') of the two relative curvatures, 1/r along the axis and
+/// 1/r - 1/R around it (Contact Mechanics, 1985, section 4.2), so r / sqrt(1 - r/R); capped at
+/// 2 r for a particle nearly as wide as the cylinder.
+inline double concave_wall_effective_radius(double r, double cylinder_radius) {
+  return r / std::sqrt(std::max(1.0 - r / cylinder_radius, 0.25));
+}
+
 /// Particle i of `set`: its wall contacts and the local damping added to `force` and `torque`
 /// (gravity and its pairs), and the result stored as the particle's force and torque.
 template <class Set, std::size_t types>
@@ -220,16 +229,27 @@ template <class Set, std::size_t types>
   for (std::size_t w = 0; w < wall_count; ++w) {
     WallState& state = states[w];
     const Wall& wall = walls[w];
-    if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
-      state.separate();
-      continue;
+    const double r = set.contact_radius[i];
+    Contact c;
+    double effective_radius = r;  // flat wall: 1/R* = 1/R + 0
+    if (wall.kind == WallKind::plane) [[likely]] {
+      if (!(wall.plane.signed_distance(set.position[i]) < set.bounding_radius[i])) {
+        state.separate();
+        continue;
+      }
+      c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
+    } else {
+      if (!(wall.cylinder.signed_distance(set.position[i]) < set.bounding_radius[i])) {
+        state.separate();
+        continue;
+      }
+      c = collide_cylinder(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.cylinder);
+      effective_radius = concave_wall_effective_radius(r, wall.cylinder.radius);
     }
-    const Contact c = collide_plane(set.shape[i], Pose{set.position[i], set.orientation[i]}, wall.plane);
     if (c.status != ContactStatus::overlap || !(c.depth > 0.0)) {
       state.separate();
       continue;
     }
-    const double r = set.contact_radius[i];
     if (!(c.depth <= s.def.max_overlap * r)) wall_overlap_blow_up(s.step, set.id[i], w, c.depth / r, s.def.max_overlap);
     const Vec3 arm = c.point - set.position[i];
     ContactKinematics k;
@@ -238,7 +258,7 @@ template <class Set, std::size_t types>
     k.relative_velocity = wall.velocity - set.velocity[i] - set.angular_velocity[i].cross(arm);
     k.relative_angular_velocity = -set.angular_velocity[i];
     k.effective_mass = 1.0 / set.inverse_mass[i];
-    k.effective_radius = r;  // flat wall: 1/R* = 1/R + 0
+    k.effective_radius = effective_radius;
     k.effective_inertia = 1.0 / set.inverse_moments[i].maxCoeff();
     k.velocity_lag = 0.5 * s.time_step;
     const ContactForce f = s.laws.wall(k, set.material[i], wall.material, state.history, s.time_step);

@@ -7,20 +7,39 @@
 #include <cstdint>
 #include <vector>
 
+#include "grainpack/contact/cylinder_wall.hpp"
 #include "grainpack/contact/plane.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/shapes/concepts.hpp"
 
 namespace grainpack {
 
-/// A flat container wall: an infinite plane, solid below `plane`, that may move at a prescribed
-/// velocity (a compaction piston moves along its normal; a tangential component is a sliding
-/// surface, felt through friction only).
+/// The surface a wall has: a plane, or the inside of a circular cylinder.
+enum class WallKind : std::uint32_t { plane = 0, cylinder = 1 };
+
+/// A container wall that may move at a prescribed velocity. A plane wall (the default) is
+/// solid below `plane`; a piston moves along its normal, a tangential component is a sliding
+/// surface felt through friction only. A cylinder wall (kind == cylinder, built by
+/// cylinder_wall) is solid outside `cylinder`; it translates with the velocity (a component
+/// along the axis only slides). The World switches on `kind` per particle-wall pair.
 struct Wall {
-  Plane plane;                         ///< free side towards plane.normal (unit)
+  Plane plane;                         ///< free side towards plane.normal (unit); kind plane
   Vec3 velocity = Vec3::Zero();        ///< m/s, world frame, prescribed
   std::uint32_t material = 0;          ///< index into the World's materials
+  WallKind kind = WallKind::plane;
+  CylinderSurface cylinder{};          ///< free inside; kind cylinder
 };
+
+/// The side wall of a cylinder of `radius` about the line through `point` along `axis` (any
+/// non-zero direction), particles inside. Throws std::invalid_argument as
+/// CylinderSurface::through.
+inline Wall cylinder_wall(const Vec3& point, const Vec3& axis, double radius, std::uint32_t material = 0) {
+  Wall wall;
+  wall.kind = WallKind::cylinder;
+  wall.cylinder = CylinderSurface::through(point, axis, radius);
+  wall.material = material;
+  return wall;
+}
 
 /// Which walls of a box to leave out.
 struct BoxOpenings {

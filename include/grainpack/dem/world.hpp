@@ -93,9 +93,15 @@ class World {
   std::size_t add_wall(const Wall& wall) {
     check_material(wall.material, "add_wall");
     if (!wall.velocity.allFinite()) detail::throw_invalid("World::add_wall", "velocity must be finite");
-    (void)Plane::through(wall.plane.normal * wall.plane.offset, wall.plane.normal);  // checks normal
     Wall w = wall;
-    w.plane.normal.normalize();
+    if (wall.kind == WallKind::plane) {
+      (void)Plane::through(wall.plane.normal * wall.plane.offset, wall.plane.normal);  // checks normal
+      w.plane.normal.normalize();
+    } else if (wall.kind == WallKind::cylinder) {
+      w.cylinder = CylinderSurface::through(wall.cylinder.point, wall.cylinder.axis, wall.cylinder.radius);
+    } else {
+      detail::throw_invalid("World::add_wall", "kind", static_cast<double>(wall.kind), "WallKind::plane or cylinder");
+    }
     walls_.push_back(w);
     wall_force_.push_back(Vec3::Zero());
     wall_states_valid_ = false;
@@ -145,7 +151,10 @@ class World {
     for (std::size_t s = 0; s < steps; ++s) {
       const std::size_t this_step = step_count_ + 1;
       for_each_type([&](auto type) { kick_and_drift(std::get<type()>(sets_), h, dt); });
-      for (auto& w : walls_) w.plane.offset += w.plane.normal.dot(w.velocity) * dt;
+      for (auto& w : walls_) {
+        if (w.kind == WallKind::plane) w.plane.offset += w.plane.normal.dot(w.velocity) * dt;
+        else w.cylinder.point += w.velocity * dt;
+      }
       if (needs_rebuild_) rebuild_neighbors();
       compute_forces(this_step, true);
       step_count_ = this_step;
@@ -360,12 +369,29 @@ class World {
   /// al. 2015; the box compression of Lubachevsky & Stillinger 1990, J. Stat. Phys. 60:561).
   /// Velocities, orientations and the forces of the last evaluation are kept: the next step
   /// starts from them, an error of the order of the strain per call. Throws
-  /// std::invalid_argument unless every scale is finite and > 0 and each periodic length stays
-  /// above 4 (1 + neighbor_skin) times the largest bounding radius.
+  /// std::invalid_argument unless every scale is finite and > 0, each periodic length stays
+  /// above 4 (1 + neighbor_skin) times the largest bounding radius, and the scale is the same
+  /// across each cylinder wall's axis (its radius scales by it).
   void deform(const Vec3& centre, const Vec3& scale) {
     constexpr const char* where = "World::deform";
     if (!centre.allFinite()) detail::throw_invalid(where, "centre must be finite");
     for (int a = 0; a < 3; ++a) detail::require_positive(where, "scale", scale[a]);
+    // A cylinder stays circular only if the scale is the same across its axis.
+    std::vector<double> cylinder_scale(walls_.size(), 1.0);
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      const Wall& w = walls_[k];
+      if (w.kind != WallKind::cylinder) continue;
+      const Vec3 u = detail::any_normal_to(w.cylinder.axis), v = w.cylinder.axis.cross(u);
+      const Vec3 du = scale.cwiseProduct(u), dv = scale.cwiseProduct(v);
+      const double su = du.norm(), sv = dv.norm();
+      const Vec3 mapped_axis = scale.cwiseProduct(w.cylinder.axis);
+      if (!(std::abs(su - sv) <= 1e-12 * su) || !(std::abs(du.dot(dv)) <= 1e-12 * su * sv) ||
+          !(mapped_axis.normalized() - w.cylinder.axis).isZero(1e-12)) {
+        detail::throw_invalid(where, "scale across cylinder wall " + std::to_string(k) +
+                                         "'s axis must be the same in every direction (a circle stays a circle)");
+      }
+      cylinder_scale[k] = su;
+    }
     double largest = 0.0;
     for_each_type([&](auto type) {
       for (double r : std::get<type()>(sets_).bounding_radius) largest = std::max(largest, r);
@@ -388,7 +414,13 @@ class World {
       for (Vec3& x : reference_[type()]) map(x);  // the skin test measures non-affine motion
     });
     // n . x = o becomes m . x' = o' with m along scale^-1 n (points map, normals co-map).
-    for (Wall& w : walls_) {
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      Wall& w = walls_[k];
+      if (w.kind == WallKind::cylinder) {
+        w.cylinder.point = centre + scale.cwiseProduct(w.cylinder.point - centre);
+        w.cylinder.radius *= cylinder_scale[k];
+        continue;
+      }
       const Vec3 m = w.plane.normal.cwiseQuotient(scale);
       const double length = m.norm();
       w.plane.offset = m.dot(centre) / length + (w.plane.offset - w.plane.normal.dot(centre)) / length;
@@ -491,6 +523,10 @@ class World {
     for (auto& list : self.reference_) ar(list);
     ar.sequence(self.walls_, [&](auto& w) {
       ar(w.plane.normal), ar(w.plane.offset), ar(w.velocity), ar(w.material);
+      auto kind = static_cast<std::uint32_t>(w.kind);
+      ar(kind);
+      if constexpr (!std::is_const_v<Self>) w.kind = static_cast<WallKind>(kind);
+      ar(w.cylinder.point), ar(w.cylinder.axis), ar(w.cylinder.radius);
     });
     ar(self.wall_force_);
     ar(self.def_.domain.lower), ar(self.def_.domain.upper);
@@ -544,6 +580,11 @@ class World {
       if (!(w.plane.normal.allFinite() && std::abs(w.plane.normal.norm() - 1.0) < 1e-9 &&
             std::isfinite(w.plane.offset) && w.velocity.allFinite())) {
         ar.fail("World state: a wall is not a finite plane with a unit normal and a finite velocity");
+      }
+      if (!(w.kind == WallKind::plane || w.kind == WallKind::cylinder)) ar.fail("World state: a wall's kind is unknown");
+      if (!(w.cylinder.point.allFinite() && std::abs(w.cylinder.axis.norm() - 1.0) < 1e-9 &&
+            std::isfinite(w.cylinder.radius) && w.cylinder.radius > 0.0)) {
+        ar.fail("World state: a wall's cylinder is not finite with a unit axis and a radius > 0");
       }
     }
     if (!(time_step_ == 0.0 || (time_step_ > 0.0 && std::isfinite(time_step_))) || !std::isfinite(time_)) {
