@@ -89,7 +89,8 @@ class World {
     return static_cast<std::uint32_t>(materials_.size() - 1);
   }
 
-  /// Adds a wall; returns its index.
+  /// Adds a wall (a plane, or the inside of a cylinder from cylinder_wall); returns its index.
+  /// Throws std::invalid_argument for a bad normal, axis, radius, velocity or material.
   std::size_t add_wall(const Wall& wall) {
     check_material(wall.material, "add_wall");
     if (!wall.velocity.allFinite()) detail::throw_invalid("World::add_wall", "velocity must be finite");

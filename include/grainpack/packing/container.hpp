@@ -9,11 +9,15 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "grainpack/analysis/section.hpp"
+#include "grainpack/contact/analytic.hpp"
+#include "grainpack/contact/cylinder_wall.hpp"
+#include "grainpack/contact/plane.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/dem/walls.hpp"
 #include "grainpack/dem/world.hpp"
@@ -36,7 +40,217 @@ struct Container {
   Vec3 extent() const { return upper - lower; }
   double volume() const { return extent().prod(); }
   Vec3 centre() const { return 0.5 * (lower + upper); }
+  /// Whether x lies in [lower, upper] (the period along a periodic axis).
+  bool contains(const Vec3& x) const {
+    return (x.array() >= lower.array()).all() && (x.array() <= upper.array()).all();
+  }
 };
+
+/// A circular cylinder (a mould) with its axis along a coordinate axis: a cylinder side wall, a
+/// floor at the lower end and, unless open_top, a lid at the upper end (plane walls). The
+/// region is the closed cylinder up to `height` either way (its volume is the packing
+/// fraction's denominator).
+struct CylinderContainer {
+  int axis = 2;                ///< 0, 1 or 2: the coordinate axis the cylinder stands on
+  Vec3 base = Vec3::Zero();    ///< centre of the floor, m
+  double radius = 0.5;         ///< m
+  double height = 1.0;         ///< m, floor to lid
+  bool open_top = false;       ///< no lid (a poured bed)
+
+  Vec3 axis_direction() const { return Vec3::Unit(axis); }
+  double volume() const { return std::numbers::pi * radius * radius * height; }
+  /// Whether x lies in the closed cylinder.
+  bool contains(const Vec3& x) const {
+    const double along = x[axis] - base[axis];
+    Vec3 radial = x - base;
+    radial[axis] = 0.0;
+    return along >= 0.0 && along <= height && radial.squaredNorm() <= radius * radius;
+  }
+  /// The smallest axis-aligned box around the cylinder, as a (walled) box Container.
+  Container bounding_box() const {
+    Vec3 lower = base - Vec3::Constant(radius), upper = base + Vec3::Constant(radius);
+    lower[axis] = base[axis];
+    upper[axis] = base[axis] + height;
+    return Container{lower, upper, {false, false, false}, open_top && axis == 2};
+  }
+};
+
+/// Throws std::invalid_argument unless the axis is 0, 1 or 2, the base finite, and radius and
+/// height finite and > 0.
+inline void validate(const CylinderContainer& c, const char* where = "CylinderContainer") {
+  if (c.axis < 0 || c.axis > 2) detail::throw_invalid(where, "axis", c.axis, "0, 1 or 2");
+  if (!c.base.allFinite()) detail::throw_invalid(where, "base must be finite");
+  detail::require_positive(where, "radius", c.radius);
+  detail::require_positive(where, "height", c.height);
+}
+
+/// The cylinder's walls: the side wall, the floor and (unless open_top) the lid, in that order.
+inline std::vector<Wall> container_walls(const CylinderContainer& c, std::uint32_t material = 0) {
+  validate(c, "container_walls");
+  const Vec3 up = c.axis_direction();
+  std::vector<Wall> walls{cylinder_wall(c.base, up, c.radius, material),
+                          Wall{Plane::through(c.base, up), Vec3::Zero(), material}};
+  if (!c.open_top) walls.push_back(Wall{Plane::through(c.base + c.height * up, -up), Vec3::Zero(), material});
+  return walls;
+}
+
+/// A convex container: the intersection of the free sides of `planes` (each Plane's normal
+/// points into the container), e.g. a prism or a hopper's lower part. Its vertices and volume
+/// are computed once, on construction. Throws std::invalid_argument unless there are 4 to 64
+/// finite planes with unit normals that bound a finite region of positive volume.
+class ConvexContainer {
+ public:
+  explicit ConvexContainer(std::vector<Plane> planes) : planes_(std::move(planes)) {
+    constexpr const char* where = "ConvexContainer";
+    if (planes_.size() < 4 || planes_.size() > 64) {
+      detail::throw_invalid(where, "plane count", static_cast<double>(planes_.size()), "4 to 64");
+    }
+    for (const Plane& p : planes_) {
+      if (!(p.normal.allFinite() && std::abs(p.normal.norm() - 1.0) < 1e-12 && std::isfinite(p.offset))) {
+        detail::throw_invalid(where, "each plane must be finite with a unit normal (build it with Plane::through)");
+      }
+    }
+    require_bounded(where);
+    enumerate_vertices();
+    volume_ = enclosed_volume();
+    if (!(volume_ > 0.0)) detail::throw_invalid(where, "the planes enclose no volume (their free sides do not overlap)");
+  }
+
+  const std::vector<Plane>& planes() const { return planes_; }
+  /// The corners of the region (each where three or more planes meet).
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  double volume() const { return volume_; }
+  /// Whether x lies on the free side of (or on) every plane.
+  bool contains(const Vec3& x) const {
+    for (const Plane& p : planes_) {
+      if (p.signed_distance(x) < 0.0) return false;
+    }
+    return true;
+  }
+
+ private:
+  // Unbounded exactly when a direction d != 0 has n . d >= 0 for every normal: the normals
+  // span less than 3D, or an extreme ray of that cone lies along some n_i x n_j.
+  void require_bounded(const char* where) const {
+    Eigen::Matrix3d gram = Eigen::Matrix3d::Zero();
+    for (const Plane& p : planes_) gram += p.normal * p.normal.transpose();
+    const bool full_rank = gram.determinant() > 1e-12;
+    bool open = !full_rank;
+    for (std::size_t i = 0; i < planes_.size() && !open; ++i) {
+      for (std::size_t j = i + 1; j < planes_.size() && !open; ++j) {
+        const Vec3 d = planes_[i].normal.cross(planes_[j].normal);
+        if (!(d.norm() > 1e-9)) continue;
+        for (const double sign : {1.0, -1.0}) {
+          bool all = true;
+          for (const Plane& p : planes_) all = all && sign * p.normal.dot(d) >= -1e-12 * d.norm();
+          open = open || all;
+        }
+      }
+    }
+    if (open) detail::throw_invalid(where, "the planes do not bound a finite region (add planes that close it)");
+  }
+
+  void enumerate_vertices() {
+    std::vector<Vec3> candidates;
+    double scale = 0.0;
+    const std::size_t n = planes_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        for (std::size_t k = j + 1; k < n; ++k) {
+          Mat3 m;
+          m.row(0) = planes_[i].normal.transpose();
+          m.row(1) = planes_[j].normal.transpose();
+          m.row(2) = planes_[k].normal.transpose();
+          if (!(std::abs(m.determinant()) > 1e-12)) continue;
+          const Vec3 x = m.partialPivLu().solve(Vec3(planes_[i].offset, planes_[j].offset, planes_[k].offset));
+          if (!x.allFinite()) continue;
+          candidates.push_back(x);
+          scale = std::max(scale, x.cwiseAbs().maxCoeff());
+        }
+      }
+    }
+    tolerance_ = 1e-10 * std::max(scale, 1e-300);
+    for (const Vec3& x : candidates) {
+      bool inside = true;
+      for (const Plane& p : planes_) inside = inside && p.signed_distance(x) >= -tolerance_;
+      if (!inside) continue;
+      bool known = false;
+      for (const Vec3& v : vertices_) known = known || (v - x).cwiseAbs().maxCoeff() <= tolerance_;
+      if (!known) vertices_.push_back(x);
+    }
+  }
+
+  // Sum over the faces of area x height above the vertices' centre / 3 (a cone per face).
+  double enclosed_volume() const {
+    if (vertices_.size() < 4) return 0.0;
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& v : vertices_) centre += v;
+    centre /= static_cast<double>(vertices_.size());
+    double volume = 0.0;
+    for (const Plane& p : planes_) {
+      std::vector<Vec3> face;
+      for (const Vec3& v : vertices_) {
+        if (std::abs(p.signed_distance(v)) <= tolerance_) face.push_back(v);
+      }
+      if (face.size() < 3) continue;
+      Vec3 middle = Vec3::Zero();
+      for (const Vec3& v : face) middle += v;
+      middle /= static_cast<double>(face.size());
+      const Vec3 u = detail::any_normal_to(p.normal), w = p.normal.cross(u);
+      std::sort(face.begin(), face.end(), [&](const Vec3& a, const Vec3& b) {
+        return std::atan2((a - middle).dot(w), (a - middle).dot(u)) < std::atan2((b - middle).dot(w), (b - middle).dot(u));
+      });
+      double area = 0.0;
+      for (std::size_t k = 0; k < face.size(); ++k) {
+        area += (face[k] - middle).cross(face[(k + 1) % face.size()] - middle).dot(p.normal);
+      }
+      volume += std::abs(0.5 * area) * p.signed_distance(centre) / 3.0;
+    }
+    return volume;
+  }
+
+  std::vector<Plane> planes_;
+  std::vector<Vec3> vertices_;
+  double volume_ = 0.0;
+  double tolerance_ = 0.0;
+};
+
+/// One plane wall per plane of the convex container, in its order.
+inline std::vector<Wall> container_walls(const ConvexContainer& c, std::uint32_t material = 0) {
+  std::vector<Wall> walls;
+  for (const Plane& p : c.planes()) walls.push_back(Wall{p, Vec3::Zero(), material});
+  return walls;
+}
+
+/// Whether a posed particle lies entirely inside the container's closed region (an open top
+/// counts as closed at the container's height): no overlap with any of its surfaces. For
+/// insertion into a mould.
+template <SupportMap S>
+bool holds(const Container& c, const S& shape, const Pose& pose) {
+  for (int a = 0; a < 3; ++a) {
+    if (c.periodic[a]) continue;
+    const Vec3 axis = Vec3::Unit(a);
+    if (collide_plane(shape, pose, Plane::through(c.lower, axis)).status == ContactStatus::overlap) return false;
+    if (collide_plane(shape, pose, Plane::through(c.upper, -axis)).status == ContactStatus::overlap) return false;
+  }
+  return c.contains(pose.position);
+}
+template <SupportMap S>
+bool holds(const CylinderContainer& c, const S& shape, const Pose& pose) {
+  const Vec3 up = c.axis_direction();
+  return c.contains(pose.position) &&
+         collide_cylinder(shape, pose, CylinderSurface::through(c.base, up, c.radius)).status != ContactStatus::overlap &&
+         collide_plane(shape, pose, Plane::through(c.base, up)).status != ContactStatus::overlap &&
+         collide_plane(shape, pose, Plane::through(c.base + c.height * up, -up)).status != ContactStatus::overlap;
+}
+template <SupportMap S>
+bool holds(const ConvexContainer& c, const S& shape, const Pose& pose) {
+  if (!c.contains(pose.position)) return false;
+  for (const Plane& p : c.planes()) {
+    if (collide_plane(shape, pose, p).status == ContactStatus::overlap) return false;
+  }
+  return true;
+}
 
 /// Throws std::invalid_argument unless lower < upper (finite) and open_top is not combined with
 /// a periodic z.
@@ -176,6 +390,15 @@ template <Shape... Ws>
 double container_packing_fraction(const World<Ws...>& world, const Container& container) {
   validate(container, "container_packing_fraction");  // a flat box would give inf or NaN
   return solid_volume(world) / container.volume();
+}
+template <Shape... Ws>
+double container_packing_fraction(const World<Ws...>& world, const CylinderContainer& container) {
+  validate(container, "container_packing_fraction");
+  return solid_volume(world) / container.volume();
+}
+template <Shape... Ws>
+double container_packing_fraction(const World<Ws...>& world, const ConvexContainer& container) {
+  return solid_volume(world) / container.volume();  // validated when constructed
 }
 
 /// Packing fraction in the horizontal slab lo <= z < hi of the container's cross-section:

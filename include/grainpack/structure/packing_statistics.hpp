@@ -17,10 +17,12 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -33,6 +35,7 @@
 #include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/analysis/sieve_size.hpp"
 #include "grainpack/analysis/structure.hpp"
+#include "grainpack/contact/cylinder_wall.hpp"
 #include "grainpack/detail/validate.hpp"
 #include "grainpack/grading/achieved_grading.hpp"
 #include "grainpack/grading/size_distribution.hpp"
@@ -219,6 +222,233 @@ PackingProfile packing_profile(const Source& source, const Eigen::AlignedBox3d& 
   for (std::size_t k = 0; k < slab_count; ++k) {
     profile.distance.push_back((static_cast<double>(k) + 0.5) * thickness);
     profile.fraction.push_back(solid[k].value() / slab(k).volume());
+  }
+  return profile;
+}
+
+/// Solid fraction in coaxial shells inside a cylinder wall (the wall effect of a mould): shell k
+/// holds the points at distance [k, k + 1) * thickness from the cylinder surface, i.e. at
+/// radius (R - (k + 1) thickness, R - k thickness] from the axis, with axial coordinate
+/// axis . (x - wall.point) in [lower, upper).
+struct CylinderPackingProfile {
+  CylinderSurface wall;
+  double lower = 0.0, upper = 0.0;  ///< axial range, m
+  double thickness = 0.0;           ///< of each shell, m
+  std::vector<double> distance;     ///< of each shell's middle from the wall
+  std::vector<double> fraction;     ///< solid volume fraction of each shell
+  std::vector<double> solid;        ///< solid volume in each shell, m^3
+};
+
+namespace detail {
+
+/// Signed area of the triangle (0, p, q) inside the disc |x| <= rho: the segment pq split where
+/// it crosses the circle, chords inside, arcs outside.
+inline double triangle_disc_area(const Vec2& p, const Vec2& q, double rho) {
+  const Vec2 d = q - p;
+  const double a = d.squaredNorm(), b = p.dot(d), c = p.squaredNorm() - rho * rho;
+  double cuts[4] = {0.0, 0.0, 0.0, 1.0};
+  int count = 1;
+  const double discriminant = b * b - a * c;
+  if (a > 0.0 && discriminant > 0.0) {
+    const double root = std::sqrt(discriminant);
+    for (const double t : {(-b - root) / a, (-b + root) / a}) {
+      if (t > 0.0 && t < 1.0) cuts[count++] = t;
+    }
+  }
+  cuts[count++] = 1.0;
+  double area = 0.0;
+  for (int k = 0; k + 1 < count; ++k) {
+    const Vec2 x = p + cuts[k] * d, y = p + cuts[k + 1] * d;
+    const double cross = x.x() * y.y() - x.y() * y.x();
+    if ((0.5 * (x + y)).squaredNorm() <= rho * rho) {
+      area += 0.5 * cross;
+    } else {
+      area += 0.5 * rho * rho * std::atan2(cross, x.dot(y));
+    }
+  }
+  return area;
+}
+
+/// Area of a convex polygon (counter-clockwise, coordinates about the disc's centre) inside
+/// the disc of radius rho, exact.
+inline double polygon_disc_area(const std::vector<Vec2>& polygon, double rho) {
+  if (!(rho > 0.0)) return 0.0;
+  double area = 0.0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    area += triangle_disc_area(polygon[k], polygon[(k + 1) % polygon.size()], rho);
+  }
+  return std::abs(area);
+}
+
+/// Area of the disc of radius a at distance d from the centre of the disc of radius rho inside
+/// it: the lens of two circles, exact.
+inline double disc_disc_area(double a, double d, double rho) {
+  if (!(a > 0.0) || !(rho > 0.0) || d >= a + rho) return 0.0;
+  if (d <= std::abs(rho - a)) return std::numbers::pi * std::min(a, rho) * std::min(a, rho);
+  const double alpha = std::acos(std::clamp((d * d + a * a - rho * rho) / (2.0 * d * a), -1.0, 1.0));
+  const double beta = std::acos(std::clamp((d * d + rho * rho - a * a) / (2.0 * d * rho), -1.0, 1.0));
+  const double kite = (-d + a + rho) * (d + a - rho) * (d - a + rho) * (d + a + rho);
+  return a * a * alpha + rho * rho * beta - 0.5 * std::sqrt(std::max(0.0, kite));
+}
+
+/// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+inline constexpr double gauss8_node[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                          0.9602898564975363};
+inline constexpr double gauss8_weight[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                                            0.1012285362903763};
+
+}  // namespace detail
+
+/// The packing profile from a cylinder wall: `shell_count` shells of `thickness` (0: as many as
+/// fit in the radius) between the axial coordinates `lower` < `upper`. Each particle's volume in
+/// a shell is the integral over the axial coordinate of its section's area inside the annulus:
+/// the area exact for a polytope's section (a polygon in a disc, by chords and arcs) and a
+/// sphere's (a lens), and for an ellipsoid's section by a 512-gon outline scaled to the exact
+/// area; the axial
+/// integral by 8-point Gauss-Legendre on 4 panels between the section's vertex heights (about
+/// 1e-6 of a particle's volume; the tests check it). Other shapes by their analysis mesh.
+template <StructureSource Source>
+CylinderPackingProfile cylinder_packing_profile(const Source& source, const CylinderSurface& wall, double lower,
+                                                double upper, double thickness, std::size_t shell_count = 0) {
+  constexpr std::string_view where = "cylinder_packing_profile";
+  const CylinderSurface c = CylinderSurface::through(wall.point, wall.axis, wall.radius);
+  detail::require_finite(where, "lower", lower);
+  detail::require_finite(where, "upper", upper);
+  if (!(upper > lower)) detail::throw_invalid(where, "upper - lower", upper - lower, "> 0");
+  detail::require_positive(where, "thickness", thickness);
+  const auto fitting = static_cast<std::size_t>(std::floor(c.radius / thickness * (1.0 + 1e-12)));
+  if (shell_count == 0) shell_count = fitting;
+  if (shell_count == 0 || shell_count > fitting) {
+    detail::throw_invalid(where, "shell_count * thickness", static_cast<double>(shell_count) * thickness,
+                          "> 0 and <= the radius " + detail::to_text(c.radius));
+  }
+  CylinderPackingProfile profile;
+  profile.wall = c;
+  profile.lower = lower;
+  profile.upper = upper;
+  profile.thickness = thickness;
+  // The region's bounding box: the axis segment widened by the radius.
+  const Vec3 a0 = c.point + lower * c.axis, a1 = c.point + upper * c.axis;
+  Eigen::AlignedBox3d region(a0.cwiseMin(a1) - Vec3::Constant(c.radius), a0.cwiseMax(a1) + Vec3::Constant(c.radius));
+  const auto view = structure_of(source);
+  auto cache = detail::analysis_mesh_cache<decltype(view)>();
+  std::vector<detail::CompensatedSum> solid(shell_count);
+  const Vec3 u = detail::any_normal_to(c.axis), v = c.axis.cross(u);
+  for (const detail::PlacedCopy& copy : detail::copies_meeting(view, region)) {
+    view.visit(copy.index, [&](const auto& shape, const ParticleRecord&) {
+      using S = std::remove_cvref_t<decltype(shape)>;
+      const TriangleMesh* mesh = detail::mesh_if_needed(cache, shape);
+      const Mat3 rotation = copy.pose.orientation.toRotationMatrix();
+      const Vec3 body_axis = rotation.transpose() * c.axis;
+      const double centre = c.axis.dot(copy.pose.position - c.point);
+      const double bottom = centre + body_axis.dot(Vec3(shape.support(Vec3(-body_axis))));
+      const double top = centre + body_axis.dot(Vec3(shape.support(body_axis)));
+      const double from = std::max(bottom, lower), to = std::min(top, upper);
+      if (!(to > from)) return;
+      // Shells the particle can reach: radii within its bounding sphere's.
+      const double middle_radius = c.radial(copy.pose.position).norm();
+      const double reach = shape.bounding_radius();
+      const double near = c.radius - (middle_radius + reach), far = c.radius - (middle_radius - reach);
+      const auto first = static_cast<std::size_t>(std::max(0.0, std::floor(near / thickness)));
+      if (first >= shell_count) return;
+      const std::size_t last = std::min(shell_count - 1, static_cast<std::size_t>(std::max(0.0, std::floor(far / thickness))));
+      std::vector<double> breaks{from, to};
+      if constexpr (Polytope<S>) {
+        for (const auto& vertex : shape.vertices()) {
+          const double h = centre + body_axis.dot(Vec3(vertex));
+          if (h > from && h < to) breaks.push_back(h);
+        }
+      }
+      if constexpr (detail::is_sphere_v<S>) {
+        // Where the section's circle touches a shell's circle the lens area has a kink.
+        const double r = shape.radius();
+        for (std::size_t k = first; k <= last + 1; ++k) {
+          const double rho = c.radius - static_cast<double>(k) * thickness;
+          for (const double a : {std::abs(rho - middle_radius), rho + middle_radius}) {
+            if (!(a < r)) continue;
+            const double h = std::sqrt((r - a) * (r + a));
+            for (const double at : {centre - h, centre + h}) {
+              if (at > from && at < to) breaks.push_back(at);
+            }
+          }
+        }
+      }
+      std::sort(breaks.begin(), breaks.end());
+      // The section at axial coordinate t, as its area inside the disc of radius rho about the
+      // axis: a sphere's circle in closed form, else a polygon in coordinates (u, v) about it.
+      const double centre_distance = middle_radius;
+      std::vector<Vec2> polygon;
+      const auto cut_at = [&](double t) {
+        polygon.clear();
+        if constexpr (detail::is_sphere_v<S>) {
+          return;
+        } else {
+          const SectionPlane plane{c.point + t * c.axis, c.axis};
+          const PlaneFrame frame = plane_frame(plane);
+          std::optional<SectionPolygon> cut;
+          if constexpr (detail::SphereOrEllipsoid<S>) {
+            const std::optional<SectionEllipse> ellipse = section_ellipse(shape, copy.pose, plane);
+            if (!ellipse) return;
+            cut = detail::polygon_of(*ellipse, 512);
+            // Scaled about the centre to the exact area: the outline is inscribed.
+            double area = 0.0;
+            for (std::size_t k = 0; k < cut->vertices.size(); ++k) {
+              const Vec2 p = cut->vertices[k] - ellipse->centre;
+              const Vec2 q = cut->vertices[(k + 1) % cut->vertices.size()] - ellipse->centre;
+              area += 0.5 * (p.x() * q.y() - p.y() * q.x());
+            }
+            const double grow = std::sqrt(ellipse->area() / std::abs(area));
+            for (Vec2& p : cut->vertices) p = ellipse->centre + grow * (p - ellipse->centre);
+          } else if constexpr (Polytope<S>) {
+            cut = section(shape, copy.pose, plane);
+          } else {
+            cut = section(*mesh, copy.pose, plane);
+          }
+          if (!cut) return;
+          for (const Vec2& p : cut->vertices) {
+            const Vec3 x = frame.to_world(p) - (c.point + t * c.axis);
+            polygon.emplace_back(x.dot(u), x.dot(v));
+          }
+        }
+      };
+      const auto area_in = [&](double t, double rho) {
+        if constexpr (detail::is_sphere_v<S>) {
+          const double h = t - centre, r = shape.radius();
+          const double a2 = (r - h) * (r + h);
+          return a2 > 0.0 ? detail::disc_disc_area(std::sqrt(a2), centre_distance, rho) : 0.0;
+        } else {
+          return polygon.size() < 3 ? 0.0 : detail::polygon_disc_area(polygon, rho);
+        }
+      };
+      for (std::size_t piece = 0; piece + 1 < breaks.size(); ++piece) {
+        constexpr int panels = 4;
+        const double span = (breaks[piece + 1] - breaks[piece]) / panels;
+        if (!(span > 0.0)) continue;
+        for (int panel = 0; panel < panels; ++panel) {
+          const double mid = breaks[piece] + (panel + 0.5) * span, half = 0.5 * span;
+          for (int node = 0; node < 8; ++node) {
+            const double offset = detail::gauss8_node[node % 4] * (node < 4 ? -1.0 : 1.0);
+            const double weight = detail::gauss8_weight[node % 4] * half;
+            const double t = mid + offset * half;
+            cut_at(t);
+            double outer = area_in(t, c.radius - static_cast<double>(first) * thickness);
+            for (std::size_t k = first; k <= last; ++k) {
+              const double inner = area_in(t, c.radius - static_cast<double>(k + 1) * thickness);
+              solid[k].add(weight * (outer - inner));
+              outer = inner;
+            }
+          }
+        }
+      }
+    });
+  }
+  const double length = upper - lower;
+  for (std::size_t k = 0; k < shell_count; ++k) {
+    const double r_out = c.radius - static_cast<double>(k) * thickness;
+    const double r_in = std::max(0.0, r_out - thickness);
+    profile.distance.push_back((static_cast<double>(k) + 0.5) * thickness);
+    profile.solid.push_back(solid[k].value());
+    profile.fraction.push_back(solid[k].value() / (std::numbers::pi * (r_out - r_in) * (r_out + r_in) * length));
   }
   return profile;
 }
