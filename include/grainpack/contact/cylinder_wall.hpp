@@ -18,6 +18,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "grainpack/contact/contact.hpp"
 #include "grainpack/detail/validate.hpp"
