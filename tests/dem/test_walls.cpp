@@ -173,9 +173,8 @@ World<Sphere, Ellipsoid, ConvexPolyhedron> pour_scene(unsigned threads) {
   return world;
 }
 
-}  // namespace test_walls
-
-using namespace test_walls;
+// The test cases live in the namespace too: in the layer's unity build its helpers then hide
+// other files' helpers of the same name.
 
 TEST_CASE("Cylinder wall: a sphere's depth is the closed form, also on the axis and for large R", "[dem][walls]") {
   Rng rng(11);
@@ -357,3 +356,5 @@ TEST_CASE("Cylinder wall: grains poured in a cylinder stay inside, the same bits
   CHECK(worst < 6e-3);            // every centre inside
   CHECK(deepest_relative < 0.1);   // and no grain more than 10% of its size into the wall
 }
+
+}  // namespace test_walls

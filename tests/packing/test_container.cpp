@@ -41,9 +41,8 @@ bool inside_walls(const std::vector<Wall>& walls, const Vec3& x) {
   return true;
 }
 
-}  // namespace test_container
-
-using namespace test_container;
+// The test cases live in the namespace too: in the layer's unity build its helpers then hide
+// other files' helpers of the same name.
 
 TEST_CASE("Container: a cylinder on any axis knows its volume, its inside and its walls", "[packing][container]") {
   Rng rng(5);
@@ -164,3 +163,5 @@ TEST_CASE("Container: which particles a cylinder or a convex container holds, an
   CHECK(container_packing_fraction(world, mould) == Approx(solid / mould.volume()).epsilon(1e-14));
   CHECK(container_packing_fraction(world, box) == Approx(solid / 1e-3).epsilon(1e-12));
 }
+
+}  // namespace test_container

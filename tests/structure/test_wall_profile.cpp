@@ -70,9 +70,8 @@ std::vector<double> counted_shells(const S& shape, const Pose& pose, const Cylin
   return volume;
 }
 
-}  // namespace test_wall_profile
-
-using namespace test_wall_profile;
+// The test cases live in the namespace too: in the layer's unity build its helpers then hide
+// other files' helpers of the same name.
 
 TEST_CASE("Cylinder profile: a sphere inside one shell fills it by its volume over the shell's", "[structure][profile]") {
   ProfileWorld world;
@@ -150,3 +149,5 @@ TEST_CASE("Cylinder profile: bad input names the value", "[structure][profile]")
   CHECK_THROWS_WITH(cylinder_packing_profile(world, wall, 0.0, 1.0, 0.3, 4),
                     "cylinder_packing_profile: shell_count * thickness = 1.2 is invalid; allowed: > 0 and <= the radius 1");
 }
+
+}  // namespace test_wall_profile
