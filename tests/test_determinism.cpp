@@ -79,7 +79,7 @@ Packed packed_world(std::uint64_t seed, unsigned threads = 1) {
   const Grading grading = uniform_by_volume(0.8e-3, 1.2e-3);
   insert_random(world, box, sample_particles(sphere_set(), grading, 40, rng), rng);
   insert_random(world, box, sample_particles(nine_polyhedra_set(Table2Column::revised), grading, 20, rng), rng);
-  Compaction<Sphere, ConvexPolyhedron> compaction(world, box, {.strain_per_step = 1e-3, .check_interval = 20});
+  Compaction<Sphere, ConvexPolyhedron> compaction(world, box, {.strain_per_step = 1e-3, .check_interval = 20, .allow_gravity = true});
   compaction.run(1500);
   Packed out{std::move(world), 0};
   out.contacts = out.world.contact_count();

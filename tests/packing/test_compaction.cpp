@@ -275,6 +275,6 @@ TEST_CASE("Compaction: bad options are rejected", "[packing][compaction]") {
   // A container that is not the World's periodic domain.
   const Container walled{scene.box.lower, scene.box.upper};
   CHECK_THROWS_WITH(Compaction<Sphere>(scene.world, walled, {}), Catch::Contains("periodic axes differ"));
-  World<Sphere> empty(with_container(WorldDef{}, scene.box));
+  World<Sphere> empty(with_container(WorldDef{.gravity = Vec3::Zero()}, scene.box));
   CHECK_THROWS_WITH(Compaction<Sphere>(empty, scene.box, {}), Catch::Contains("no particles"));
 }

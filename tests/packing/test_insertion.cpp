@@ -268,3 +268,119 @@ TEST_CASE("Insertion: bad input is rejected", "[packing][insertion]") {
     CHECK_THROWS_WITH(c.run(), Catch::Contains(c.message));
   }
 }
+
+namespace test_insertion {
+
+/// Ids of the particles of type S, in World id order.
+template <Shape S, Shape... Ws>
+std::vector<std::size_t> ids_of(const World<Ws...>& world) {
+  return world.template particles<S>().id;
+}
+
+}  // namespace test_insertion
+
+TEST_CASE("Insertion: ellipsoids and polyhedra in one call, largest first across types, no overlaps",
+          "[packing][insertion]") {
+  const Container box{Vec3::Zero(), Vec3(12.0, 12.0, 12.0)};
+  World<Ellipsoid, ConvexPolyhedron> world;
+  Rng rng(17);
+  const Grading grading = uniform_by_volume(1.0, 2.5);
+  ParticleMix mix(sample_particles(gravel_ellipsoid_set(), grading, 50, rng),
+                  sample_particles(nine_polyhedra_set(Table2Column::revised), grading, 50, rng));
+  const InsertionResult r = insert_random(world, box, std::move(mix), rng);
+  REQUIRE(r.complete);
+  REQUIRE(world.size() == 100);
+  // One density: mass follows volume, and ids follow the insertion order.
+  for (std::size_t id = 1; id < world.size(); ++id) CHECK(world.mass(id) <= world.mass(id - 1));
+  // Interleaved, not type by type: neither type's ids form one run.
+  const auto ellipsoids = test_insertion::ids_of<Ellipsoid>(world);
+  REQUIRE(ellipsoids.size() == 50);
+  CHECK(ellipsoids.back() - ellipsoids.front() + 1 > ellipsoids.size());
+  const auto& e = world.particles<Ellipsoid>();
+  const auto& p = world.particles<ConvexPolyhedron>();
+  CHECK(overlapping_pairs(e, e, box, true) == 0);
+  CHECK(overlapping_pairs(p, p, box, true) == 0);
+  CHECK(overlapping_pairs(e, p, box, false) == 0);
+  CHECK(outside(e, box) == 0);
+  CHECK(outside(p, box) == 0);
+  CHECK(r.region_packing_fraction == Approx(solid_volume(world) / box.volume()).epsilon(1e-12));
+}
+
+TEST_CASE("Insertion: a second call into an occupied region places grains; the fraction counts all",
+          "[packing][insertion]") {
+  const Container box{Vec3::Zero(), Vec3(10.0, 10.0, 10.0)};
+  World<Sphere, Ellipsoid> world;
+  Rng rng(5);
+  const InsertionResult first =
+      insert_random(world, box, sample_particles(sphere_set(), uniform_by_volume(1.0, 2.0), 120, rng), rng);
+  REQUIRE(first.complete);
+  const double before = solid_volume(world);
+  const InsertionResult second = insert_random(
+      world, box, sample_particles(gravel_ellipsoid_set({.elongation_min = 0.6}), uniform_by_volume(1.0, 1.5), 60, rng),
+      rng);
+  CHECK(second.complete);
+  CHECK(second.placed == 60);
+  CHECK(second.existing_volume == Approx(before).epsilon(1e-12));
+  CHECK(second.region_packing_fraction == Approx(solid_volume(world) / box.volume()).epsilon(1e-12));
+  CHECK(second.region_packing_fraction > first.region_packing_fraction);
+  CHECK(overlapping_pairs(world.particles<Sphere>(), world.particles<Ellipsoid>(), box, false) == 0);
+  CHECK(overlapping_pairs(world.particles<Ellipsoid>(), world.particles<Ellipsoid>(), box, true) == 0);
+  // Grains outside the region (here above it) do not count.
+  const Container lower_half{Vec3::Zero(), Vec3(10.0, 10.0, 5.0)};
+  const InsertionResult none = insert_random(world, lower_half, ParticleMix<Sphere>(), rng);
+  CHECK(none.complete);
+  CHECK(none.existing_volume > 0.0);
+  CHECK(none.existing_volume < solid_volume(world));
+}
+
+TEST_CASE("Insertion: a full region fails naming the count placed and the fraction of all grains",
+          "[packing][insertion]") {
+  const Container box{Vec3::Zero(), Vec3(6.0, 6.0, 6.0)};
+  World<Sphere, ConvexPolyhedron> world;
+  Rng rng(9);
+  const Grading one_size = uniform_by_volume(1.0, 1.0 + 1e-9);
+  InsertionOptions options;
+  options.max_attempts_per_particle = 300;
+  options.throw_on_failure = false;
+  // Fill near saturation with spheres, then ask for more spheres and polyhedra in one call.
+  insert_random(world, box, sample_particles_to_volume(sphere_set(), one_size, 0.5 * box.volume(), rng), rng,
+                options);
+  const double existing = solid_volume(world) / box.volume();
+  REQUIRE(existing > 0.2);
+  ParticleMix mix(sample_particles(sphere_set(), one_size, 40, rng),
+                  sample_particles(nine_polyhedra_set(Table2Column::revised), one_size, 40, rng));
+  options.throw_on_failure = true;
+  const std::size_t size_before = world.size();
+  try {
+    insert_random(world, box, std::move(mix), rng, options);
+    FAIL("no exception");
+  } catch (const PackingError& e) {
+    CHECK(e.requested() == 80);
+    CHECK(e.placed() < 80);
+    CHECK(world.size() == size_before + e.placed());
+    const std::string message = e.what();
+    INFO(message);
+    CHECK_THAT(message, Catch::Contains("placed " + std::to_string(e.placed()) + " of 80"));
+    // The fraction reached counts the earlier grains: it is at least theirs.
+    const auto at = message.find("at region packing fraction ");
+    REQUIRE(at != std::string::npos);
+    const double reached = std::stod(message.substr(at + 27));
+    CHECK(reached >= existing);
+    CHECK(reached == Approx(solid_volume(world) / box.volume()).epsilon(1e-12));
+    CHECK_THAT(message, Catch::Contains("of it there before this call"));
+  }
+}
+
+TEST_CASE("Insertion: a one-type call and the same particles as a one-type mix give the same bits",
+          "[packing][insertion]") {
+  const Container box{Vec3::Zero(), Vec3(8.0, 8.0, 8.0)};
+  const auto run = [&](bool as_mix) {
+    Rng rng(21);
+    World<Sphere, ConvexPolyhedron> world;
+    auto particles = sample_particles(cement_octahedron_set(), uniform_by_volume(1.0, 2.0), 60, rng);
+    if (as_mix) insert_random(world, box, ParticleMix<ConvexPolyhedron>(std::move(particles)), rng);
+    else insert_random(world, box, std::move(particles), rng);
+    return state_hash(world);
+  };
+  CHECK(run(true) == run(false));
+}

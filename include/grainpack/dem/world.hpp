@@ -223,6 +223,17 @@ class World {
     def_.parallel_for = std::move(parallel_for);
     executor_ = Executor(def_.threads, def_.parallel_for);
   }
+  /// Changes gravity (m/s^2, finite), e.g. off after a pour before an isotropic compaction. It
+  /// lives in def().gravity, so a checkpoint of the World keeps it.
+  void set_gravity(const Vec3& gravity) {
+    constexpr const char* where = "World::set_gravity";
+    detail::require_finite(where, "gravity.x", gravity.x());
+    detail::require_finite(where, "gravity.y", gravity.y());
+    detail::require_finite(where, "gravity.z", gravity.z());
+    def_.gravity = gravity;
+    forces_valid_ = false;  // the forces of the last evaluation hold the old weight
+  }
+  const Vec3& gravity() const { return def_.gravity; }
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<Wall>& walls() const { return walls_; }
   /// Force the particles exerted on wall `index` in the last force evaluation, N.

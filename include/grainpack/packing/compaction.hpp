@@ -58,6 +58,12 @@ struct CompactionOptions {
   std::size_t check_interval = 10;   ///< steps between the overlap and energy checks, >= 1
   std::size_t max_steps = 2000000;   ///< steps in all (over every run() call)
   ProgressOptions progress{};
+  /// The isotropic compaction assumes no gravity: with it the grains rest on the floor, their
+  /// weight loads the lower contacts and the overlap test reads that as jamming (a loose bed
+  /// "jammed" at 0.09). false: throw std::invalid_argument when the World's gravity is not
+  /// zero (World::set_gravity(Vec3::Zero()) first, or compact_uniaxial, the piston, which keeps
+  /// gravity). true: keep gravity as a body force and accept that reading.
+  bool allow_gravity = false;
 };
 
 /// Where a compaction is: everything needed to continue it after a checkpoint.
@@ -107,7 +113,7 @@ struct CompactionResult {
 
 /// The concurrent compaction of the particles of `world` in `container`. The World must have the
 /// container's walls (container_walls) and, for periodic axes, its domain (with_container);
-/// gravity is normally zero. Every step: shrink the container by strain_per_step about its
+/// gravity must be zero unless CompactionOptions::allow_gravity. Every step: shrink the container by strain_per_step about its
 /// centre with the particles following (World::deform), then one DEM step. Every check_interval
 /// steps the overlaps and energies decide: pause while overlaps exceed overlap_limit, jammed when
 /// a pause settles or lasts too long with them still high, stop at the target. Deterministic.
@@ -120,6 +126,7 @@ class Compaction {
     validate(container, where);
     detail::require_matching_domain(world, container, where);
     if (world.size() == 0) detail::throw_invalid(where, "the World has no particles");
+    require_no_gravity();
     state_.container = container;
     state_.solid_volume = solid_volume(world);
     state_.start_fraction = state_.solid_volume / container.volume();
@@ -133,6 +140,7 @@ class Compaction {
       : world_(world), options_(options), state_(state) {
     validate_options();
     detail::require_matching_domain(world, state.container, where);
+    require_no_gravity();
   }
 
   const CompactionState& state() const { return state_; }
@@ -189,6 +197,7 @@ class Compaction {
 
   void validate_options() const {
     const CompactionOptions& o = options_;
+
     if (!(o.target_packing_fraction == 0.0 ||
           (o.target_packing_fraction > 0.0 && o.target_packing_fraction < 1.0))) {
       detail::throw_invalid(where, "target_packing_fraction", o.target_packing_fraction,
@@ -210,6 +219,16 @@ class Compaction {
     if (o.check_interval == 0) detail::throw_invalid(where, "check_interval", 0.0, ">= 1");
     if (o.max_relaxation_steps == 0) detail::throw_invalid(where, "max_relaxation_steps", 0.0, ">= 1");
     if (o.progress.interval_steps == 0) detail::throw_invalid(where, "progress.interval_steps", 0.0, ">= 1");
+  }
+
+  /// Checked after the other input, so that a bad option is named first.
+  void require_no_gravity() const {
+    if (!options_.allow_gravity && world_.gravity() != Vec3::Zero()) {
+      detail::throw_invalid(where, "gravity is on (|g| = " + detail::to_text(world_.gravity().norm()) +
+                                       " m/s^2), which the isotropic compaction does not model: the "
+                                       "weight would read as jamming; call World::set_gravity(Vec3::Zero()) "
+                                       "first, compact with a piston (compact_uniaxial), or set allow_gravity");
+    }
   }
 
   double fraction() const { return state_.solid_volume / state_.container.volume(); }

@@ -116,7 +116,7 @@ class Settling {
     detail::validate_deposition(options_, where);
     require_downward_gravity();
     detail::require_non_negative(where, "fall_height", fall_height);
-    state_.fall_time = std::sqrt(2.0 * fall_height / -world.def().gravity.z());
+    state_.fall_time = std::sqrt(2.0 * fall_height / -world.gravity().z());
     state_.start_time = world.time();
   }
   Settling(World<Ws...>& world, const DepositionOptions& options, const SettlingState& state)
@@ -130,7 +130,7 @@ class Settling {
   /// Steps until settled, max_steps, a stop, or `step_budget` steps in this call.
   DepositionStatus run(std::size_t step_budget = std::numeric_limits<std::size_t>::max()) {
     double lift = 0.0;  // sum m |g| d
-    const double g = world_.def().gravity.norm();
+    const double g = world_.gravity().norm();
     detail::for_each_particle_set(world_, [&](const auto& set) {
       for (std::size_t i = 0; i < set.size(); ++i) {
         lift += g * 2.0 * set.contact_radius[i] / set.inverse_mass[i];
@@ -176,7 +176,7 @@ class Settling {
  private:
   static constexpr const char* where = "deposit";
   void require_downward_gravity() const {
-    const Vec3 g = world_.def().gravity;
+    const Vec3 g = world_.gravity();
     if (!(g.z() < 0.0)) detail::throw_invalid(where, "gravity.z", g.z(), "< 0 (the floor is at lower z)");
   }
 
@@ -228,35 +228,67 @@ void measure_bed(const World<Ws...>& world, const Container& container, double m
           : 0.0;
 }
 
-/// Poured packing: inserts `particles` at random (insert_random, InsertionOptions of `options`)
-/// into the region above the container's floor whose height makes their packing fraction
-/// options.insertion_fraction, adds the container's walls with an open top (and none along its
-/// periodic axes, which must be the World's), and lets them settle under the World's gravity
-/// (along -z) until the kinetic energy criterion. The container's upper z is not used: its side
-/// walls are infinite planes and its top is open, so the cloud may start above it. The walls are
-/// of the particles' material (options.insertion.material). Every random choice comes from `rng`.
-template <Shape... Ws, Shape S>
-DepositionResult deposit(World<Ws...>& world, Container container,
-                         std::vector<SampledParticle<S>> particles, Rng& rng,
+namespace detail {
+
+/// Highest point of the World's particles (exact support along z); -infinity with none.
+template <Shape... Ws>
+double highest_top(const World<Ws...>& world) {
+  double top = -std::numeric_limits<double>::infinity();
+  for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
+      top = std::max(top, set.position[i].z() + up.dot(Vec3(set.shape[i].support(up))));
+    }
+  });
+  return top;
+}
+
+/// Adds the walls the World does not have yet (same plane and material), so that a second pour
+/// into the same container does not double its walls.
+template <Shape... Ws>
+void add_missing_walls(World<Ws...>& world, const std::vector<Wall>& walls) {
+  for (const Wall& wall : walls) {
+    bool present = false;
+    for (const Wall& w : world.walls()) {
+      present = present || (w.plane.normal == wall.plane.normal && w.plane.offset == wall.plane.offset &&
+                            w.material == wall.material);
+    }
+    if (!present) world.add_wall(wall);
+  }
+}
+
+}  // namespace detail
+
+/// Poured packing: inserts `particles` (any of the World's shape types, in one order: see
+/// insert_random) at random into the region above the container's floor, or above the grains
+/// already in the World (a second pour lands on the first), whose height makes their packing
+/// fraction options.insertion_fraction; adds the container's walls it lacks with an open top
+/// (and none along its periodic axes, which must be the World's), and lets every grain settle
+/// under the World's gravity (along -z) until the kinetic energy criterion. The bed measures
+/// count all grains present. The container's upper z is not used: its side walls are infinite
+/// planes and its top is open, so the cloud may start above it. The walls are of the particles'
+/// material (options.insertion.material). Every random choice comes from `rng`.
+template <Shape... Ws, Shape... Ss>
+DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<Ss...> particles, Rng& rng,
                          const DepositionOptions& options = {}) {
   constexpr const char* where = "deposit";
   detail::validate_deposition(options, where);
   container.open_top = true;
   validate(container, where);
   detail::require_matching_domain(world, container, where);
-  if (!(world.def().gravity.z() < 0.0)) {
-    detail::throw_invalid(where, "gravity.z", world.def().gravity.z(), "< 0 (the floor is at lower z)");
+  if (!(world.gravity().z() < 0.0)) {
+    detail::throw_invalid(where, "gravity.z", world.gravity().z(), "< 0 (the floor is at lower z)");
   }
-  double volume = 0.0;
-  for (const auto& p : particles) volume += p.volume;
+  const double volume = particles.volume();
   const Vec3 e = container.extent();
   Container region = container;
   region.open_top = false;
-  region.upper.z() = container.lower.z() + volume / (e.x() * e.y() * options.insertion_fraction);
+  region.lower.z() = std::max(container.lower.z(), detail::highest_top(world));
+  region.upper.z() = region.lower.z() + volume / (e.x() * e.y() * options.insertion_fraction);
   DepositionResult result;
   result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
-  world.add_walls(container_walls(container, options.insertion.material));
-  Settling<Ws...> settling(world, options, region.upper.z() - region.lower.z());
+  detail::add_missing_walls(world, container_walls(container, options.insertion.material));
+  Settling<Ws...> settling(world, options, region.upper.z() - container.lower.z());
   result.status = settling.run();
   result.steps = settling.state().steps;
   result.time = world.time();
@@ -265,6 +297,13 @@ DepositionResult deposit(World<Ws...>& world, Container container,
   result.wall_seconds = settling.wall_seconds();
   measure_bed(world, container, options.core_margin, result);
   return result;
+}
+
+/// deposit for particles of one shape type.
+template <Shape... Ws, Shape S>
+DepositionResult deposit(World<Ws...>& world, Container container, std::vector<SampledParticle<S>> particles,
+                         Rng& rng, const DepositionOptions& options = {}) {
+  return deposit(world, std::move(container), ParticleMix<S>(std::move(particles)), rng, options);
 }
 
 }  // namespace grainpack

@@ -10,6 +10,8 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -51,7 +53,9 @@ struct InsertionResult {
   std::size_t attempts = 0;          ///< placements tried in all
   std::vector<std::size_t> ids;      ///< World ids of the placed particles, in insertion order
   double placed_volume = 0.0;        ///< exact solid volume placed
-  double region_packing_fraction = 0.0;  ///< placed_volume / region volume
+  /// Solid volume of the grains already in the region (centroid inside) before the call.
+  double existing_volume = 0.0;
+  double region_packing_fraction = 0.0;  ///< (existing_volume + placed_volume) / region volume
   bool complete = false;             ///< placed == requested
   bool stopped = false;              ///< the progress callback asked to stop
 };
@@ -91,22 +95,50 @@ std::pair<Vec3, Vec3> axis_extents(const S& shape, const Eigen::Matrix3d& rotati
 
 }  // namespace detail
 
-/// Random sequential insertion of `particles` into `region` (World frame), without overlap:
-/// each particle gets a random orientation and a uniformly random position whose exact extent
-/// (support function) lies inside the region along its walled axes; it is kept only if the
-/// exact narrowphase test (collide) finds it apart from every particle already in the World
-/// (bounding-sphere hash first), else redrawn, up to max_attempts_per_particle times. Along the
-/// region's periodic axes, which must be the World's, distances are minimum images.
+namespace detail {
+
+/// Solid volume of the World's particles whose centroid lies in `region` along its walled axes
+/// (along periodic ones every particle is inside): the grains a call finds already there.
+template <Shape... Ws>
+double volume_in_region(const World<Ws...>& world, const Container& region) {
+  double total = 0.0;
+  for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        if (!region.periodic[a] && !(set.position[i][a] >= region.lower[a] && set.position[i][a] <= region.upper[a])) {
+          inside = false;
+        }
+      }
+      if (inside) total += set.shape[i].volume();
+    }
+  });
+  return total;
+}
+
+}  // namespace detail
+
+/// Random sequential insertion of `particles`, of any of the World's shape types, into `region`
+/// (World frame), without overlap, in one order over all of them (by decreasing volume unless
+/// options.largest_first is false; else type by type in draw order): each particle gets a
+/// random orientation and a uniformly random position whose exact extent (support function)
+/// lies inside the region along its walled axes; it is kept only if the exact narrowphase test
+/// (collide) finds it apart from every particle already in the World, of any type, and those
+/// placed before it (bounding-sphere hash first), else redrawn, up to max_attempts_per_particle
+/// times. The region may already hold grains: the reported packing fraction counts them (by
+/// centroid) with the placed ones. Along the region's periodic axes, which must be the World's,
+/// distances are minimum images.
 ///
 /// Every random choice comes from `rng`. When a particle finds no place the insertion stops
-/// there: PackingError (placed and requested counts in it and its message), or, with
-/// throw_on_failure = false, the partial result; the placed particles stay in the World.
-/// Random sequential addition saturates at about 0.38 for spheres (Zhang & Torquato 2013, PRE
-/// 88:053312): insert loosely into a large container and compact (compaction.hpp).
-template <Shape... Ws, Shape S>
-InsertionResult insert_random(World<Ws...>& world, const Container& region,
-                              std::vector<SampledParticle<S>> particles, Rng& rng,
-                              const InsertionOptions& options = {}) {
+/// there: PackingError (placed and requested counts and the fraction reached in it and its
+/// message), or, with throw_on_failure = false, the partial result; the placed particles stay in
+/// the World. Random sequential addition saturates at about 0.38 for spheres (Zhang & Torquato
+/// 2013, PRE 88:053312): insert loosely into a large container and compact (compaction.hpp).
+template <Shape... Ws, Shape... Ss>
+InsertionResult insert_random(World<Ws...>& world, const Container& region, ParticleMix<Ss...> particles,
+                              Rng& rng, const InsertionOptions& options = {}) {
+  static_assert(((World<Ws...>::template type_index<Ss> < sizeof...(Ws)) && ...),
+                "insert_random: every shape type of the mix must be one of the World's");
   constexpr const char* where = "insert_random";
   validate(region, where);
   if (options.max_attempts_per_particle == 0) {
@@ -125,24 +157,44 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
                                        "World's period (see with_container)");
     }
   }
-  if (particles.empty()) {
-    InsertionResult empty;
-    empty.complete = true;
-    return empty;
+  InsertionResult result;
+  result.existing_volume = detail::volume_in_region(world, region);
+  result.region_packing_fraction = result.existing_volume / region.volume();
+  if (particles.size() == 0) {
+    result.complete = true;
+    return result;
   }
 
-  // Insertion order: decreasing volume, stable, so equal grains keep their draw order.
-  std::vector<std::size_t> order(particles.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
+  // Insertion order over every type: decreasing volume, stable (type by type, then draw order),
+  // so equal grains keep their draw order.
+  struct Item {
+    std::uint32_t type, index;
+    double volume;
+  };
+  std::vector<Item> order;
+  order.reserve(particles.size());
+  {
+    std::uint32_t type = 0;
+    std::apply([&](const auto&... parts) {
+      ((void)[&](const auto& part) {
+         for (std::size_t i = 0; i < part.size(); ++i) {
+           order.push_back({type, static_cast<std::uint32_t>(i), part[i].volume});
+         }
+         ++type;
+       }(parts), ...);
+    }, particles.parts);
+  }
   if (options.largest_first) {
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return particles[a].volume > particles[b].volume;
-    });
+    std::stable_sort(order.begin(), order.end(), [](const Item& a, const Item& b) { return a.volume > b.volume; });
   }
 
   // A periodic pair must touch through one image only (World's rule for its broadphase).
   double largest = 0.0;
-  for (const auto& p : particles) largest = std::max(largest, p.shape.bounding_radius());
+  std::apply([&](const auto&... parts) {
+    ((void)[&](const auto& part) {
+       for (const auto& p : part) largest = std::max(largest, p.shape.bounding_radius());
+     }(parts), ...);
+  }, particles.parts);
   for (int a = 0; a < 3; ++a) {
     const double needed = 4.0 * (1.0 + world.def().neighbor_skin) * largest;
     if (region.periodic[a] && !(region.upper[a] - region.lower[a] > needed)) {
@@ -164,7 +216,11 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
       upper = upper.cwiseMax(x);
     }
   });
-  for (const auto& p : particles) radii.push_back(p.shape.bounding_radius());
+  std::apply([&](const auto&... parts) {
+    ((void)[&](const auto& part) {
+       for (const auto& p : part) radii.push_back(p.shape.bounding_radius());
+     }(parts), ...);
+  }, particles.parts);
   detail::require_positive(where, "smallest bounding radius", *std::min_element(radii.begin(), radii.end()));
   HierarchicalGrid grid;
   grid.start(radii, lower, upper, domain);
@@ -183,64 +239,69 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
       ++type;
     });
   }
-  constexpr auto own_type = static_cast<std::uint32_t>(World<Ws...>::template type_index<S>);
   const NarrowphaseSettings& settings = world.def().narrowphase;
 
-  InsertionResult result;
   result.requested = particles.size();
   result.ids.reserve(particles.size());
   detail::ProgressClock clock;
   for (std::size_t n = 0; n < order.size(); ++n) {
-    SampledParticle<S>& particle = particles[order[n]];
-    const S& shape = particle.shape;
-    const double bounding = shape.bounding_radius();
     bool placed = false;
-    for (std::size_t attempt = 0; attempt < options.max_attempts_per_particle && !placed; ++attempt) {
-      ++result.attempts;
-      Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-      if (options.random_orientation) {
-        const Eigen::Vector4d wxyz = random_unit_quaternion_wxyz(rng);
-        q = Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
-      }
-      const auto [low, high] = detail::axis_extents(shape, q.toRotationMatrix());
-      Vec3 x;
-      bool fits = true;
-      for (int a = 0; a < 3; ++a) {
-        if (region.periodic[a]) {
-          x[a] = uniform(rng, region.lower[a], region.upper[a]);
-          continue;
+    double size = 0.0, volume = 0.0;
+    detail::with_tuple_element(particles.parts, order[n].type, [&](auto& part) {
+      auto& particle = part[order[n].index];
+      using S = std::remove_cvref_t<decltype(particle.shape)>;
+      constexpr auto own_type = static_cast<std::uint32_t>(World<Ws...>::template type_index<S>);
+      size = particle.size;
+      volume = particle.volume;
+      const S& shape = particle.shape;
+      const double bounding = shape.bounding_radius();
+      for (std::size_t attempt = 0; attempt < options.max_attempts_per_particle && !placed; ++attempt) {
+        ++result.attempts;
+        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        if (options.random_orientation) {
+          const Eigen::Vector4d wxyz = random_unit_quaternion_wxyz(rng);
+          q = Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
         }
-        const double lo = region.lower[a] - low[a], hi = region.upper[a] - high[a];
-        const double u = uniform01(rng);  // drawn even when it does not fit: fixed consumption
-        if (!(hi >= lo)) fits = false;
-        x[a] = lo + (hi - lo) * u;
-      }
-      if (!fits) continue;
-      const Pose pose{x, q};
-      const bool free = grid.for_each_near(x, bounding, [&](std::uint32_t k, const Vec3& image) {
-        const Entry& entry = entries[k];
-        bool apart = true;
-        detail::with_particle_set(world, entry.type, [&](const auto& set) {
-          const Contact c = collide(shape, pose, set.shape[entry.index],
-                                    Pose{image, set.orientation[entry.index]}, settings);
-          apart = (c.status == ContactStatus::separated) ||
-                  (c.status == ContactStatus::overlap && !(c.depth > 0.0));
+        const auto [low, high] = detail::axis_extents(shape, q.toRotationMatrix());
+        Vec3 x;
+        bool fits = true;
+        for (int a = 0; a < 3; ++a) {
+          if (region.periodic[a]) {
+            x[a] = uniform(rng, region.lower[a], region.upper[a]);
+            continue;
+          }
+          const double lo = region.lower[a] - low[a], hi = region.upper[a] - high[a];
+          const double u = uniform01(rng);  // drawn even when it does not fit: fixed consumption
+          if (!(hi >= lo)) fits = false;
+          x[a] = lo + (hi - lo) * u;
+        }
+        if (!fits) continue;
+        const Pose pose{x, q};
+        const bool free = grid.for_each_near(x, bounding, [&](std::uint32_t k, const Vec3& image) {
+          const Entry& entry = entries[k];
+          bool apart = true;
+          detail::with_particle_set(world, entry.type, [&](const auto& set) {
+            const Contact c = collide(shape, pose, set.shape[entry.index],
+                                      Pose{image, set.orientation[entry.index]}, settings);
+            apart = (c.status == ContactStatus::separated) ||
+                    (c.status == ContactStatus::overlap && !(c.depth > 0.0));
+          });
+          return apart;
         });
-        return apart;
-      });
-      if (!free) continue;
-      const double volume = shape.volume();
-      const std::size_t id = world.add(std::move(particle.shape), pose, options.velocity, Vec3::Zero(),
-                                       options.material);
-      const auto index = static_cast<std::uint32_t>(world.template particles<S>().size() - 1);
-      grid.add(x, bounding);
-      entries.push_back({own_type, index});
-      result.ids.push_back(id);
-      result.placed_volume += volume;
-      ++result.placed;
-      placed = true;
-    }
-    result.region_packing_fraction = result.placed_volume / region.volume();
+        if (!free) continue;
+        const double exact = shape.volume();
+        const std::size_t id = world.add(std::move(particle.shape), pose, options.velocity, Vec3::Zero(),
+                                         options.material);
+        const auto index = static_cast<std::uint32_t>(world.template particles<S>().size() - 1);
+        grid.add(x, bounding);
+        entries.push_back({own_type, index});
+        result.ids.push_back(id);
+        result.placed_volume += exact;
+        ++result.placed;
+        placed = true;
+      }
+    });
+    result.region_packing_fraction = (result.existing_volume + result.placed_volume) / region.volume();
     const bool report = options.progress.callback &&
                         ((n + 1) % options.progress.interval_steps == 0 || n + 1 == order.size());
     if (report) {
@@ -260,18 +321,27 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region,
       throw PackingError(
           std::string(where) + ": placed " + std::to_string(result.placed) + " of " +
               std::to_string(result.requested) + " particles; particle " + std::to_string(n) +
-              " in insertion order (size " + detail::to_text(particle.size) + ", volume " +
-              detail::to_text(particle.volume) + ") found no free place in " +
+              " in insertion order (size " + detail::to_text(size) + ", volume " +
+              detail::to_text(volume) + ") found no free place in " +
               std::to_string(options.max_attempts_per_particle) +
               " attempts at region packing fraction " +
-              detail::to_text(result.region_packing_fraction) +
-              "; random sequential insertion saturates near 0.38 (spheres): use a larger region "
-              "and compact",
+              detail::to_text(result.region_packing_fraction) + " (all grains in the region, " +
+              detail::to_text(result.existing_volume / region.volume()) +
+              " of it there before this call); random sequential insertion saturates near 0.38 "
+              "(spheres): use a larger region and compact",
           result.placed, result.requested);
     }
   }
   result.complete = true;
   return result;
+}
+
+/// insert_random for particles of one shape type.
+template <Shape... Ws, Shape S>
+InsertionResult insert_random(World<Ws...>& world, const Container& region,
+                              std::vector<SampledParticle<S>> particles, Rng& rng,
+                              const InsertionOptions& options = {}) {
+  return insert_random(world, region, ParticleMix<S>(std::move(particles)), rng, options);
 }
 
 }  // namespace grainpack

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -11,6 +12,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -222,6 +224,7 @@ inline ShapeSet<ConvexPolyhedron> cement_octahedron_set(
 /// One particle drawn from a ShapeSet.
 template <Shape S>
 struct SampledParticle {
+  using ShapeType = S;
   S shape;
   std::size_t kind = 0;  ///< index into the set's kinds
   double size = 0.0;     ///< in the set's SizeMeasure, as drawn from the grading
@@ -322,6 +325,138 @@ GradingComparison achieved_grading(const Grading& target, std::span<const Sample
   volumes.reserve(particles.size());
   for (const auto& p : particles) sizes.push_back(p.size), volumes.push_back(p.volume);
   return compare_grading(target, sizes, volumes, sieve_sizes);
+}
+
+namespace detail {
+
+template <Shape S>
+double volume_of(const std::vector<SampledParticle<S>>& particles) {
+  double total = 0.0;
+  for (const auto& p : particles) total += p.volume;
+  return total;
+}
+
+/// Calls f(std::get<I>(t)) for the run-time index I of the tuple `t`.
+template <class Tuple, class F>
+void with_tuple_element(Tuple& t, std::size_t index, F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ((I == index ? f(std::get<I>(t)) : void()), ...);
+  }(std::make_index_sequence<std::tuple_size_v<std::remove_const_t<Tuple>>>{});
+}
+
+}  // namespace detail
+
+/// Particles of several shape types to insert or deposit in one call (insert_random, deposit):
+/// one vector per type, e.g. `ParticleMix mix(std::move(rock), std::move(gravel))`.
+template <Shape... Ss>
+struct ParticleMix {
+  static_assert(sizeof...(Ss) >= 1, "ParticleMix needs at least one shape type");
+  std::tuple<std::vector<SampledParticle<Ss>>...> parts;
+
+  ParticleMix() = default;
+  explicit ParticleMix(std::vector<SampledParticle<Ss>>... particles) : parts(std::move(particles)...) {}
+
+  template <class S>
+  std::vector<SampledParticle<S>>& of() { return std::get<std::vector<SampledParticle<S>>>(parts); }
+  template <class S>
+  const std::vector<SampledParticle<S>>& of() const { return std::get<std::vector<SampledParticle<S>>>(parts); }
+  std::size_t size() const {
+    return std::apply([](const auto&... v) { return (v.size() + ...); }, parts);
+  }
+  /// Sum of the particles' exact volumes.
+  double volume() const {
+    double total = 0.0;
+    std::apply([&](const auto&... v) { ((total += detail::volume_of(v)), ...); }, parts);
+    return total;
+  }
+};
+
+
+/// Shape sets of several shape types with volume proportions (e.g. crushed rock as polyhedra and
+/// river gravel as ellipsoids), all sized by one SizeMeasure, as one grading sizes a concrete mix.
+template <Shape... Ss>
+class MixedShapeSet {
+ public:
+  static constexpr std::size_t type_count = sizeof...(Ss);
+
+  /// Throws std::invalid_argument unless the proportions are finite, >= 0 and sum to 1 within
+  /// 1e-9 and every set has the first set's SizeMeasure.
+  MixedShapeSet(std::tuple<ShapeSet<Ss>...> sets, std::array<double, type_count> proportions)
+      : sets_(std::move(sets)), proportions_(proportions) {
+    constexpr const char* where = "MixedShapeSet";
+    double sum = 0.0;
+    for (std::size_t t = 0; t < type_count; ++t) {
+      sum += detail::require_non_negative(where, "proportion of set " + std::to_string(t), proportions_[t]);
+    }
+    if (!(std::abs(sum - 1.0) <= 1e-9)) detail::throw_invalid(where, "sum of proportions", sum, "1 within 1e-9");
+    const SizeMeasure first = std::get<0>(sets_).measure();
+    std::apply([&](const auto&... set) {
+      ((set.measure() != first ? detail::throw_invalid(where, "every set must use the first set's SizeMeasure")
+                               : void()), ...);
+    }, sets_);
+  }
+
+  template <class S>
+  const ShapeSet<S>& set() const { return std::get<ShapeSet<S>>(sets_); }
+  const std::tuple<ShapeSet<Ss>...>& sets() const { return sets_; }
+  double proportion(std::size_t type) const { return proportions_.at(type); }
+  SizeMeasure measure() const { return std::get<0>(sets_).measure(); }
+
+ private:
+  std::tuple<ShapeSet<Ss>...> sets_;
+  std::array<double, type_count> proportions_;
+};
+
+/// `count` particles of `set`, sizes drawn by number from `grading` as sample_particles; each
+/// particle's type and kind is the one whose volume lags most behind its share (type proportion
+/// x kind proportion), as within one ShapeSet. Throws if count == 0.
+template <Shape... Ss>
+ParticleMix<Ss...> sample_particles(const MixedShapeSet<Ss...>& set, const Grading& grading,
+                                    std::size_t count, Rng& rng) {
+  if (count == 0) detail::throw_invalid("sample_particles", "count", 0.0, ">= 1");
+  struct Slot {
+    std::size_t type, kind;
+    double share, drawn = 0.0;
+  };
+  std::vector<Slot> slots;
+  {
+    std::size_t type = 0;
+    std::apply([&](const auto&... sets) {
+      ((void)[&](const auto& one) {
+         for (std::size_t k = 0; k < one.size(); ++k) {
+           slots.push_back({type, k, set.proportion(type) * one.kind(k).proportion});
+         }
+         ++type;
+       }(sets), ...);
+    }, set.sets());
+  }
+  ParticleMix<Ss...> out;
+  double total = 0.0;
+  for (std::size_t n = 0; n < count; ++n) {
+    // Most lagging slot; ties to the larger share, then the lower slot.
+    std::size_t chosen = slots.size();
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      if (!(slots[i].share > 0.0)) continue;
+      const double deficit = slots[i].share * total - slots[i].drawn;
+      if (chosen == slots.size() || deficit > best || (deficit == best && slots[i].share > slots[chosen].share)) {
+        best = deficit;
+        chosen = i;
+      }
+    }
+    Slot& slot = slots[chosen];
+    const double d = grading.sample_size(rng);
+    detail::with_tuple_element(out.parts, slot.type, [&](auto& particles) {
+      using S = typename std::remove_cvref_t<decltype(particles)>::value_type::ShapeType;
+      S shape = std::get<ShapeSet<S>>(set.sets()).kind(slot.kind).make(rng, d);
+      const double volume = shape.volume();
+      detail::require_positive("sample_particles", "volume of a made particle", volume);
+      slot.drawn += volume;
+      total += volume;
+      particles.push_back({std::move(shape), slot.kind, d, volume});
+    });
+  }
+  return out;
 }
 
 /// Realised volume fraction of each of the set's kinds among `particles`.
