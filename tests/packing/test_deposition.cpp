@@ -53,6 +53,29 @@ TEST_CASE("Deposition: a small bed settles on the floor under gravity", "[packin
   CHECK(r.overlaps.max_relative < 0.05);
 }
 
+TEST_CASE("Deposition: a second pour lands on the first; the measures count every grain", "[packing][deposition]") {
+  const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 5e-3), {true, true, false}};
+  World<Sphere> world(with_container(WorldDef{.time_step = 8.9e-6, .local_damping = 0.2}, box), {grain});
+  Rng rng(7);
+  const Grading grading = uniform_by_volume(0.9e-3, 1.1e-3);
+  DepositionOptions options;
+  options.kinetic_energy_ratio = 1e-4;
+  const DepositionResult first = deposit(world, box, sample_particles(sphere_set(), grading, 40, rng), rng, options);
+  REQUIRE(first.status == DepositionStatus::settled);
+  // Ten grains: a cloud thinner than a grain, raised to one bounding diameter.
+  const DepositionResult second = deposit(world, box, sample_particles(sphere_set(), grading, 10, rng), rng, options);
+  INFO("beds " << first.bed_height << " and " << second.bed_height << " m");
+  CHECK(second.insertion.complete);
+  CHECK(second.insertion.placed == 10);
+  CHECK(world.size() == 50);
+  CHECK(world.walls().size() == 1);  // the floor, not added twice
+  CHECK(second.status == DepositionStatus::settled);
+  CHECK(second.bed_height > first.bed_height);
+  CHECK(second.bulk_packing_fraction == Approx(solid_volume(world) / (25e-6 * second.bed_height)).epsilon(1e-12));
+  for (std::size_t i = 0; i < world.size(); ++i) CHECK(world.pose(i).position.z() > 0.4e-3);
+  CHECK(second.overlaps.max_relative < 0.05);
+}
+
 TEST_CASE("Deposition: slab packing fraction is exact for spheres, ellipsoids and polyhedra",
           "[packing][deposition]") {
   // A slab through whole particles and through cut ones: exact volumes summed over two slabs

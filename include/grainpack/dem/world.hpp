@@ -245,8 +245,10 @@ class World {
                             "< " + std::to_string(walls_.size()));
     }
     if (!velocity.allFinite()) detail::throw_invalid("World::set_wall_velocity", "must be finite");
+    // The forces stay valid: the new velocity acts from the next evaluation, and a second one
+    // now would advance every contact's tangential history twice in one step (a servoed piston
+    // changes its velocity at every step).
     walls_[index].velocity = velocity;
-    forces_valid_ = false;
   }
 
   double time() const { return time_; }

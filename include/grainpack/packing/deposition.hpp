@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -262,7 +263,7 @@ void add_missing_walls(World<Ws...>& world, const std::vector<Wall>& walls) {
 /// Poured packing: inserts `particles` (any of the World's shape types, in one order: see
 /// insert_random) at random into the region above the container's floor, or above the grains
 /// already in the World (a second pour lands on the first), whose height makes their packing
-/// fraction options.insertion_fraction; adds the container's walls it lacks with an open top
+/// fraction options.insertion_fraction (at least the largest bounding diameter); adds the container's walls it lacks with an open top
 /// (and none along its periodic axes, which must be the World's), and lets every grain settle
 /// under the World's gravity (along -z) until the kinetic energy criterion. The bed measures
 /// count all grains present. The container's upper z is not used: its side walls are infinite
@@ -284,7 +285,15 @@ DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<S
   Container region = container;
   region.open_top = false;
   region.lower.z() = std::max(container.lower.z(), detail::highest_top(world));
-  region.upper.z() = region.lower.z() + volume / (e.x() * e.y() * options.insertion_fraction);
+  // Tall enough for the largest grain in any orientation, however few the grains.
+  double largest = 0.0;
+  std::apply([&](const auto&... parts) {
+    ((void)[&](const auto& part) {
+       for (const auto& p : part) largest = std::max(largest, p.shape.bounding_radius());
+     }(parts), ...);
+  }, particles.parts);
+  region.upper.z() =
+      region.lower.z() + std::max(volume / (e.x() * e.y() * options.insertion_fraction), 2.0 * largest);
   DepositionResult result;
   result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
   detail::add_missing_walls(world, container_walls(container, options.insertion.material));
