@@ -138,3 +138,29 @@ TEST_CASE("ShapeSet: bad input is rejected with the parameter named", "[packing]
     CHECK_THROWS_WITH(c.run(), Catch::Contains(c.message));
   }
 }
+
+TEST_CASE("MixedShapeSet: types and kinds follow their volume shares, sizes the grading", "[packing][shape_set]") {
+  const MixedShapeSet<ConvexPolyhedron, Ellipsoid> set({nine_polyhedra_set(Table2Column::revised), gravel_ellipsoid_set()},
+                                                       {0.6, 0.4});
+  Rng rng(3);
+  const ParticleMix<ConvexPolyhedron, Ellipsoid> mix = sample_particles(set, uniform_by_volume(1.0, 2.0), 400, rng);
+  REQUIRE(mix.size() == 400);
+  const double rock = detail::volume_of(mix.of<ConvexPolyhedron>()), gravel = detail::volume_of(mix.of<Ellipsoid>());
+  CHECK(rock + gravel == Approx(mix.volume()).epsilon(1e-12));
+  // Most lagging first: each share within one particle's volume of its target.
+  double largest = 0.0;
+  for (const auto& p : mix.of<ConvexPolyhedron>()) largest = std::max(largest, p.volume);
+  for (const auto& p : mix.of<Ellipsoid>()) largest = std::max(largest, p.volume);
+  CHECK(std::abs(rock - 0.6 * mix.volume()) <= largest);
+  CHECK(std::abs(gravel - 0.4 * mix.volume()) <= largest);
+  for (const auto& p : mix.of<Ellipsoid>()) {
+    CHECK(p.size >= 1.0);
+    CHECK(p.size <= 2.0);
+    CHECK(p.volume == Approx(p.shape.volume()).epsilon(1e-12));
+  }
+  CHECK_THROWS_WITH((MixedShapeSet<ConvexPolyhedron, Ellipsoid>({nine_polyhedra_set(Table2Column::revised), gravel_ellipsoid_set()},
+                                                                {0.5, 0.25})),
+                    Catch::Contains("MixedShapeSet: sum of proportions = 0.75 is invalid"));
+  CHECK_THROWS_WITH((MixedShapeSet<ConvexPolyhedron, Sphere>({cement_octahedron_set(), sphere_set()}, {0.5, 0.5})),
+                    Catch::Contains("SizeMeasure"));
+}

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "grainpack/detail/fnv1a.hpp"
+#include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/deposition.hpp"
 #include "grainpack/packing/uniaxial.hpp"
 
@@ -223,4 +224,30 @@ TEST_CASE("Uniaxial: bad options are rejected naming the parameter", "[packing][
   CHECK_THROWS_WITH(compact_uniaxial(periodic, periodic_z, {.target_stress = 10.0}), Catch::Contains("no floor"));
   World<Sphere> empty(WorldDef{}, {grain});
   CHECK_THROWS_WITH(compact_uniaxial(empty, box, {.target_stress = 10.0}), Catch::Contains("no particles"));
+}
+
+TEST_CASE("Gravity: one World pours, then gravity goes off for an isotropic compaction", "[packing][uniaxial][compaction]") {
+  using namespace test_uniaxial;
+  PouredBed<Sphere> bed(sphere_set(), 30, periodic_sides);
+  // With gravity on, the isotropic compaction refuses and says what to do.
+  CHECK_THROWS_AS(Compaction<Sphere>(bed.world, bed.box, {}), std::invalid_argument);
+  CHECK_THROWS_WITH(Compaction<Sphere>(bed.world, bed.box, {}),
+                    Catch::Contains("gravity is on") && Catch::Contains("World::set_gravity") &&
+                        Catch::Contains("compact_uniaxial"));
+  CHECK_THROWS_WITH(bed.world.set_gravity(Vec3(0.0, std::nan(""), 0.0)),
+                    Catch::Contains("World::set_gravity: gravity.y = nan is invalid"));
+  CHECK(bed.world.gravity() == Vec3(0.0, 0.0, -9.81));  // unchanged by the refused call
+  bed.world.set_gravity(Vec3::Zero());
+  CHECK(bed.world.def().gravity == Vec3::Zero());  // where a checkpoint reads it
+  Compaction<Sphere> compaction(bed.world, bed.box, {.strain_per_step = 1e-4});
+  CHECK(compaction.run(50).status == CompactionStatus::running);
+  // The weight is gone from the next force evaluation: a free grain feels nothing.
+  World<Sphere> free(WorldDef{.time_step = 1e-5}, {grain});
+  free.add(Sphere(0.5e-3), Pose{Vec3::Zero()});
+  free.step(1);
+  CHECK(free.force(0).z() == Approx(-9.81 * free.mass(0)).epsilon(1e-12));
+  free.set_gravity(Vec3(1.0, 0.0, 0.0));
+  free.step(1);
+  CHECK(free.force(0).x() == Approx(free.mass(0)).epsilon(1e-12));
+  CHECK(free.force(0).z() == 0.0);
 }
