@@ -46,6 +46,7 @@
 #include "grainpack/packing/insertion.hpp"
 #include "grainpack/packing/progress.hpp"
 #include "grainpack/packing/shape_set.hpp"
+#include "grainpack/packing/uniaxial.hpp"
 
 #include "grainpack/structure/contact_network.hpp"
 #include "grainpack/structure/order_parameter.hpp"

@@ -70,8 +70,7 @@ const Container walled_mould{Vec3::Zero(), Vec3(5e-3, 5e-3, 8e-3)};
 }  // namespace test_uniaxial
 
 TEST_CASE("Uniaxial: a poured bed of spheres pressed to a target stress under gravity", "[packing][uniaxial]") {
-  using namespace test_uniaxial;
-  PouredBed<Sphere> bed(sphere_set(), 50, periodic_sides);
+  test_uniaxial::PouredBed<Sphere> bed(sphere_set(), 50, test_uniaxial::periodic_sides);
   REQUIRE(bed.poured.status == DepositionStatus::settled);
   UniaxialOptions options;
   options.target_stress = 1000.0;  // about 20 times the bed's own weight per area
@@ -94,14 +93,13 @@ TEST_CASE("Uniaxial: a poured bed of spheres pressed to a target stress under gr
   CHECK(r.packing_fraction > r.start_packing_fraction);
   // The stress at the end within the tolerance, from the wall force and from the contact records.
   CHECK(r.stress == Approx(options.target_stress).epsilon(options.stress_tolerance));
-  CHECK(wall_load(bed.world, r.piston) / bed.area() == Approx(r.stress).epsilon(1e-9));
+  CHECK(test_uniaxial::wall_load(bed.world, r.piston) / bed.area() == Approx(r.stress).epsilon(1e-9));
   CHECK(bed.world.walls()[r.piston].velocity == Vec3::Zero());  // the piston stops at the end
   CHECK(r.packing_fraction == Approx(solid_volume(bed.world) / (bed.area() * r.piston_height)).epsilon(1e-12));
 }
 
 TEST_CASE("Uniaxial: a poured bed of polyhedra pressed to a target stress", "[packing][uniaxial]") {
-  using namespace test_uniaxial;
-  PouredBed<ConvexPolyhedron> bed(nine_polyhedra_set(Table2Column::revised), 30, walled_mould);
+  test_uniaxial::PouredBed<ConvexPolyhedron> bed(nine_polyhedra_set(Table2Column::revised), 30, test_uniaxial::walled_mould);
   REQUIRE(bed.poured.status == DepositionStatus::settled);
   UniaxialOptions options;
   options.target_stress = 1000.0;
@@ -113,13 +111,12 @@ TEST_CASE("Uniaxial: a poured bed of polyhedra pressed to a target stress", "[pa
   CHECK(r.packing_fraction > r.start_packing_fraction);
   CHECK(r.packing_fraction > bed.poured.bulk_packing_fraction);
   CHECK(r.stress == Approx(options.target_stress).epsilon(options.stress_tolerance));
-  CHECK(wall_load(bed.world, r.piston) / bed.area() == Approx(r.stress).epsilon(1e-9));
+  CHECK(test_uniaxial::wall_load(bed.world, r.piston) / bed.area() == Approx(r.stress).epsilon(1e-9));
 }
 
 
 TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress; same bits on 1 and 2 threads",
           "[packing][uniaxial][deposition]") {
-  using namespace test_uniaxial;
   const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 8e-3), {true, true, false}};
   const Grading grading = uniform_by_volume(0.9e-3, 1.1e-3);
   struct Outcome {
@@ -128,7 +125,7 @@ TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress; same bits on 1
   };
   const auto run = [&](unsigned threads) {
     World<Sphere, Ellipsoid> world(
-        with_container(WorldDef{.time_step = 8.9e-6, .local_damping = 0.2, .threads = threads}, box), {grain});
+        with_container(WorldDef{.time_step = 8.9e-6, .local_damping = 0.2, .threads = threads}, box), {test_uniaxial::grain});
     Rng rng(11);
     DepositionOptions pour;
     pour.kinetic_energy_ratio = 1e-3;
@@ -149,7 +146,7 @@ TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress; same bits on 1
     CHECK(pressed.status == UniaxialStatus::reached_stress);
     CHECK(pressed.stress == Approx(options.target_stress).epsilon(options.stress_tolerance));
     CHECK(pressed.packing_fraction > pressed.start_packing_fraction);
-    return Outcome{state_hash(world), pressed};
+    return Outcome{test_uniaxial::state_hash(world), pressed};
   };
   const Outcome one = run(1), two = run(2);
   CHECK(one.hash == two.hash);
@@ -158,8 +155,7 @@ TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress; same bits on 1
 }
 
 TEST_CASE("Uniaxial: pressed at a strain rate to a packing fraction target", "[packing][uniaxial]") {
-  using namespace test_uniaxial;
-  PouredBed<Sphere> bed(sphere_set(), 50, periodic_sides);
+  test_uniaxial::PouredBed<Sphere> bed(sphere_set(), 50, test_uniaxial::periodic_sides);
   UniaxialCompaction<Sphere> probe(bed.world, bed.box, {.target_stress = 1.0});
   const double start = probe.fraction();
   UniaxialOptions options;
@@ -175,8 +171,7 @@ TEST_CASE("Uniaxial: pressed at a strain rate to a packing fraction target", "[p
 }
 
 TEST_CASE("Uniaxial: a target the grains cannot take stops at the overlap limit", "[packing][uniaxial]") {
-  using namespace test_uniaxial;
-  PouredBed<Sphere> bed(sphere_set(), 50, periodic_sides);
+  test_uniaxial::PouredBed<Sphere> bed(sphere_set(), 50, test_uniaxial::periodic_sides);
   UniaxialOptions options;
   options.target_stress = 1e6;  // overlaps of several percent at E = 10 MPa
   options.strain_per_step = 1e-3;
@@ -189,8 +184,7 @@ TEST_CASE("Uniaxial: a target the grains cannot take stops at the overlap limit"
 }
 
 TEST_CASE("Uniaxial: bad options are rejected naming the parameter", "[packing][uniaxial]") {
-  using namespace test_uniaxial;
-  World<Sphere> world(WorldDef{}, {grain});
+  World<Sphere> world(WorldDef{}, {test_uniaxial::grain});
   world.add(Sphere(0.5e-3), Pose{Vec3(2e-3, 2e-3, 0.5e-3)});
   const Container box{Vec3::Zero(), Vec3(4e-3, 4e-3, 4e-3)};
   struct Case {
@@ -219,16 +213,15 @@ TEST_CASE("Uniaxial: bad options are rejected naming the parameter", "[packing][
                       Catch::StartsWith("UniaxialCompaction: ") && Catch::Contains(c.message));
   }
   const Container periodic_z{Vec3::Zero(), Vec3(4e-3, 4e-3, 4e-3), {false, false, true}};
-  World<Sphere> periodic(with_container(WorldDef{}, periodic_z), {grain});
+  World<Sphere> periodic(with_container(WorldDef{}, periodic_z), {test_uniaxial::grain});
   periodic.add(Sphere(0.5e-3), Pose{Vec3(2e-3, 2e-3, 2e-3)});
   CHECK_THROWS_WITH(compact_uniaxial(periodic, periodic_z, {.target_stress = 10.0}), Catch::Contains("no floor"));
-  World<Sphere> empty(WorldDef{}, {grain});
+  World<Sphere> empty(WorldDef{}, {test_uniaxial::grain});
   CHECK_THROWS_WITH(compact_uniaxial(empty, box, {.target_stress = 10.0}), Catch::Contains("no particles"));
 }
 
 TEST_CASE("Gravity: one World pours, then gravity goes off for an isotropic compaction", "[packing][uniaxial][compaction]") {
-  using namespace test_uniaxial;
-  PouredBed<Sphere> bed(sphere_set(), 30, periodic_sides);
+  test_uniaxial::PouredBed<Sphere> bed(sphere_set(), 30, test_uniaxial::periodic_sides);
   // With gravity on, the isotropic compaction refuses and says what to do.
   CHECK_THROWS_AS(Compaction<Sphere>(bed.world, bed.box, {}), std::invalid_argument);
   CHECK_THROWS_WITH(Compaction<Sphere>(bed.world, bed.box, {}),
@@ -242,7 +235,7 @@ TEST_CASE("Gravity: one World pours, then gravity goes off for an isotropic comp
   Compaction<Sphere> compaction(bed.world, bed.box, {.strain_per_step = 1e-4});
   CHECK(compaction.run(50).status == CompactionStatus::running);
   // The weight is gone from the next force evaluation: a free grain feels nothing.
-  World<Sphere> free(WorldDef{.time_step = 1e-5}, {grain});
+  World<Sphere> free(WorldDef{.time_step = 1e-5}, {test_uniaxial::grain});
   free.add(Sphere(0.5e-3), Pose{Vec3::Zero()});
   free.step(1);
   CHECK(free.force(0).z() == Approx(-9.81 * free.mass(0)).epsilon(1e-12));
