@@ -450,7 +450,7 @@ CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpa
   out.loose_fraction = container_packing_fraction(world, out.loose_box);
   write_structure(run.out, "loose", world, unit, scale, mesh);
 
-  FrameWriter<S> frames(run.out, "compaction", run.frames, VtkOptions{.mesh = mesh});
+  FrameWriter<S> frames(run.out, "compaction", run.frames, grainpack::VtkOptions{.mesh = mesh});
   frames.write(world);
   frames.stage();
   // For the bar and the frames: jamming is expected near 0.64 (no target).

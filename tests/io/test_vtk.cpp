@@ -137,17 +137,11 @@ TEST_CASE("VTK: a .vtp file parses back to the particles' meshes and cell data",
   }
   REQUIRE(by_particle.size() == structure.size());
   view.for_each_particle([&](const auto& shape, const grainpack::ParticleRecord& r) {
-    using S = std::remove_cvref_t<decltype(shape)>;
     const auto id = static_cast<std::int64_t>(r.id);
     REQUIRE(by_particle.count(id) == 1);
     const double volume = grainpack::enclosed_volume(by_particle[id]);
-    if constexpr (grainpack::Polytope<S>) {
-      CHECK(volume == Approx(shape.volume()).epsilon(1e-12));  // exact faces, moved by the pose
-    } else {
-      // Inscribed, refined until at most VtkOptions::max_volume_error (0.5%) low.
-      CHECK(volume < shape.volume());
-      CHECK(volume >= 0.995 * shape.volume());
-    }
+    // Exact faces (polytopes) or a mesh scaled to the exact volume (curved), moved by the pose.
+    CHECK(volume == Approx(shape.volume()).epsilon(1e-12));
     const std::size_t k = cell_of[id];
     CHECK(c.volume[k] == shape.volume());
     CHECK(c.diameter[k] == Approx(std::cbrt(6.0 * shape.volume() / std::numbers::pi)));
@@ -186,8 +180,7 @@ TEST_CASE("VTK: thousands of equal particles are tessellated once", "[io][vtk]")
   grainpack::PackedStructure<grainpack::Sphere> many;
   for (int n = 0; n < 2000; ++n) many.add(grainpack::Sphere(0.4), {Vec3(n % 20, (n / 20) % 10, n / 200), Eigen::Quaterniond::Identity()});
   const io_test::ScratchDirectory dir("vtk_many");
-  grainpack::VtkSeries<grainpack::Sphere> series(dir.path(), "many",
-                                                  {.mesh = {.relative_element_size = 1.0}, .max_volume_error = 0.9});
+  grainpack::VtkSeries<grainpack::Sphere> series(dir.path(), "many", {.mesh = {.relative_element_size = 1.0}});
   series.write(many, 0.0);
   CHECK(series.meshed_shapes() == 1);
   const VtpContent c = read_vtp(dir / "many_000000.vtp");
@@ -207,7 +200,7 @@ TEST_CASE("VTK: file errors name the path", "[io][vtk]") {
   CHECK_THROWS_AS(Series(dir.path(), "a/b"), std::invalid_argument);
 }
 
-TEST_CASE("VTK: gravel surfaces enclose their grain's volume to within 0.5%", "[io][vtk]") {
+TEST_CASE("VTK: gravel surfaces enclose their grain's exact volume at the default element size", "[io][vtk]") {
   // A needle, a disc and a near-sphere (semi-axes in m), each with its own tag.
   const grainpack::Ellipsoid grains[] = {grainpack::Ellipsoid(4e-3, 1.2e-3, 0.5e-3),
                                          grainpack::Ellipsoid(4e-3, 4e-3, 0.6e-3),
@@ -220,7 +213,7 @@ TEST_CASE("VTK: gravel surfaces enclose their grain's volume to within 0.5%", "[
   grainpack::write_vtp(dir / "gravel.vtp", gravel);
   const VtpContent c = read_vtp(dir / "gravel.vtp");
   CHECK(c.text.find("<!-- grainpack particle surfaces; units: SI (length m,") != std::string::npos);
-  CHECK(c.text.find("within VtkOptions::max_volume_error (0.5% by default)") != std::string::npos);
+  CHECK(c.text.find("every surface encloses its grain's exact volume") != std::string::npos);
   std::map<std::int64_t, grainpack::TriangleMesh> by_particle;
   for (std::size_t k = 0; k < c.polys; ++k) {
     const auto id = c.particle_id[k];
@@ -240,11 +233,16 @@ TEST_CASE("VTK: gravel surfaces enclose their grain's volume to within 0.5%", "[
     const double meshed = grainpack::enclosed_volume(by_particle[id]);
     INFO("grain " << id << ": mesh volume error " << 100.0 * (1.0 - meshed / exact) << "%, "
                   << by_particle[id].triangles.size() << " triangles");
-    CHECK(meshed <= exact);
-    CHECK(meshed >= (1.0 - 0.005) * exact);
-    // The default element size alone (R/4) misses by more, so the refinement did the work.
-    const double coarse = grainpack::enclosed_volume(grainpack::tessellate(grains[id], 0.25 * grains[id].bounding_radius()));
-    CHECK(coarse < (1.0 - 0.005) * exact);
+    // Exact to rounding (the pose moves the vertices), with the default mesh's triangles.
+    CHECK(meshed == Approx(exact).epsilon(1e-12));
+    const grainpack::TriangleMesh inscribed = grainpack::tessellate(grains[id], 0.25 * grains[id].bounding_radius());
+    CHECK(by_particle[id].triangles.size() == inscribed.triangles.size());
+    // The inscribed mesh alone misses by more than 0.5%: the scaling does the work.
+    CHECK(grainpack::enclosed_volume(inscribed) < (1.0 - 0.005) * exact);
   }
-  CHECK_THROWS_AS(grainpack::write_vtp(dir / "bad.vtp", gravel, {.max_volume_error = 0.0}), std::invalid_argument);
+  // exact_volume = false writes the inscribed mesh, and says so.
+  grainpack::write_vtp(dir / "inscribed.vtp", gravel, {.exact_volume = false});
+  const VtpContent raw = read_vtp(dir / "inscribed.vtp");
+  CHECK(raw.text.find("curved surfaces are inscribed meshes") != std::string::npos);
+  CHECK(raw.polys == c.polys);
 }

@@ -285,11 +285,21 @@ TEST_CASE("Insertion: ellipsoids and polyhedra in one call, largest first across
   World<Ellipsoid, ConvexPolyhedron> world;
   Rng rng(17);
   const Grading grading = uniform_by_volume(1.0, 2.5);
-  ParticleMix mix(sample_particles(gravel_ellipsoid_set(), grading, 50, rng),
-                  sample_particles(nine_polyhedra_set(Table2Column::revised), grading, 50, rng));
+  auto gravel = sample_particles(gravel_ellipsoid_set(), grading, 50, rng);
+  auto rock = sample_particles(nine_polyhedra_set(Table2Column::revised), grading, 50, rng);
+  // Tags tell gravel (1) from rock (10 + its Table 2 kind); the World keeps them.
+  for (auto& g : gravel) g.tag = 1;
+  for (auto& grain : rock) grain.tag = 10 + static_cast<std::uint32_t>(grain.kind);
+  ParticleMix mix(std::move(gravel), std::move(rock));
   const InsertionResult r = insert_random(world, box, std::move(mix), rng);
   REQUIRE(r.complete);
   REQUIRE(world.size() == 100);
+  for (const std::size_t id : test_insertion::ids_of<Ellipsoid>(world)) CHECK(world.tag(id) == 1);
+  for (std::size_t k = 0; k < world.particles<ConvexPolyhedron>().size(); ++k) {
+    const std::size_t id = world.particles<ConvexPolyhedron>().id[k];
+    CHECK(world.tag(id) >= 10);
+    CHECK(world.tag(id) < 19);
+  }
   // One density: mass follows volume, and ids follow the insertion order.
   for (std::size_t id = 1; id < world.size(); ++id) CHECK(world.mass(id) <= world.mass(id - 1));
   // Interleaved, not type by type: neither type's ids form one run.

@@ -51,14 +51,13 @@ enum class VtkEncoding {
 };
 
 struct VtkOptions {
-  /// Element size of the surfaces; curved ones are refined further if max_volume_error asks.
+  /// Element size of the surfaces (curved ones are then scaled to their exact volume, below).
   MeshOptions mesh{};
   VtkEncoding encoding = VtkEncoding::raw_appended;
-  /// Largest relative volume error of a curved surface (ellipsoids, spheres, host shapes): its
-  /// mesh is inscribed, so it encloses less than the grain, and is refined until the shortfall
-  /// is at most this, so that ParaView's integrals match the grains. Polytope surfaces are
-  /// exact. Allowed: (0, 1).
-  double max_volume_error = 0.005;
+  /// Curved surfaces (ellipsoids, spheres, host shapes) scaled to enclose their grain's exact
+  /// volume, so that ParaView's integrals match the grains; false writes the inscribed mesh
+  /// (its vertices on the surface, its volume short by the mesh error). Polytopes are exact.
+  bool exact_volume = true;
 };
 
 namespace detail {
@@ -122,40 +121,34 @@ class VtpBuilder {
   std::string appended_;
 };
 
-inline constexpr std::string_view vtk_units_comment =
-    "<!-- grainpack particle surfaces; units: SI (length m, volume m^3, velocity m/s); curved "
-    "surfaces enclose their grain's volume to within VtkOptions::max_volume_error (0.5% by "
-    "default), polytopes exactly -->\n";
+/// The file's first comment: units, and what the surfaces' volumes are.
+inline std::string vtk_units_comment(bool exact_volume) {
+  return std::string("<!-- grainpack particle surfaces; units: SI (length m, volume m^3, velocity m/s); ") +
+         (exact_volume ? "every surface encloses its grain's exact volume (curved ones scaled from the inscribed mesh)"
+                       : "curved surfaces are inscribed meshes, short of their grain's volume; polytopes exact") +
+         "; the cell array 'volume' is each grain's exact volume -->\n";
+}
 
 inline std::string_view byte_order() {
   return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
 }
 
-/// The output mesh of `shape`: MeshOptions' element size, then, for a curved shape, finer until
-/// the inscribed mesh encloses the shape's volume to within `max_volume_error`. Its error falls
-/// as size^2, so each round aims a little below the bound from the error just measured.
+/// The output mesh of `shape` at MeshOptions' element size. A curved shape's mesh is inscribed,
+/// so it encloses less than the grain (5.9% less for a needle at R/4): with `exact_volume` it is
+/// scaled about the body origin by (V / V_mesh)^(1/3), which makes the volume exact at no cost
+/// in triangles (refining to 0.5% took about 2,400 triangles a sphere, 13,000 a disc).
 template <Shape S>
 TriangleMesh vtk_mesh(const S& shape, const VtkOptions& options) {
   const double radius = shape.bounding_radius();
-  const double smallest = min_element_size(shape);
   double size = options.mesh.relative_element_size * radius;
   if (Polytope<S> && !options.mesh.refine_polytopes) size = 4.0 * radius;  // edges <= 2 R
-  size = std::max(size, smallest);
-  TriangleMesh mesh = tessellate(shape, size);
+  TriangleMesh mesh = tessellate(shape, std::max(size, min_element_size(shape)));
   if constexpr (Polytope<S>) return mesh;
-  double error = 0.0;
-  for (int round = 0; round < 12; ++round) {
-    error = std::abs(1.0 - enclosed_volume(mesh) / shape.volume());
-    if (error <= options.max_volume_error || size <= smallest) break;
-    size = std::max(smallest, size * std::clamp(std::sqrt(0.8 * options.max_volume_error / error), 0.2, 0.9));
-    mesh = tessellate(shape, size);
-  }
-  if (!(error <= options.max_volume_error)) {
-    throw std::runtime_error("write_vtp: the finest mesh of a " + std::string(shape_type_name<S>()) +
-                             " still misses its volume by " + to_text(100.0 * error) +
-                             "%, above VtkOptions::max_volume_error = " +
-                             to_text(100.0 * options.max_volume_error) + "%");
-  }
+  if (!options.exact_volume) return mesh;
+  const double enclosed = enclosed_volume(mesh);
+  if (!(enclosed > 0.0)) return mesh;  // a degenerate outline: nothing to scale
+  const double scale = std::cbrt(shape.volume() / enclosed);
+  for (Vec3& v : mesh.vertices) v *= scale;
   return mesh;
 }
 
@@ -165,9 +158,6 @@ class VtkMeshCache {
  public:
   explicit VtkMeshCache(const VtkOptions& options) : options_(options) {
     require_positive("VtkOptions", "mesh.relative_element_size", options_.mesh.relative_element_size);
-    if (!(options_.max_volume_error > 0.0 && options_.max_volume_error < 1.0)) {
-      throw_invalid("VtkOptions", "max_volume_error", options_.max_volume_error, "(0, 1)");
-    }
   }
   template <class S>
   const TriangleMesh& mesh(const S& shape) {
@@ -177,6 +167,7 @@ class VtkMeshCache {
     if (it != meshes.end()) return it->second;
     return meshes.emplace(std::move(key), vtk_mesh(shape, options_)).first->second;
   }
+  const VtkOptions& options() const { return options_; }
   /// Distinct shapes meshed so far, over all types.
   std::size_t size() const {
     return std::apply([](const auto&... m) { return (m.by_shape.size() + ...); }, meshes_);
@@ -236,7 +227,7 @@ std::string vtp_text(const View& view, Cache& cache, VtkEncoding encoding) {
   });
   VtpBuilder builder(encoding);
   std::string xml = "<?xml version=\"1.0\"?>\n";
-  xml += vtk_units_comment;
+  xml += vtk_units_comment(cache.options().exact_volume);
   xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"";
   xml += byte_order();
   xml += "\" header_type=\"UInt64\">\n<PolyData>\n<Piece NumberOfPoints=\"";

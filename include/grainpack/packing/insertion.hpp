@@ -290,8 +290,9 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
         });
         if (!free) continue;
         const double exact = shape.volume();
+        const std::uint32_t tag = particle.tag;
         const std::size_t id = world.add(std::move(particle.shape), pose, options.velocity, Vec3::Zero(),
-                                         options.material);
+                                         options.material, tag);
         const auto index = static_cast<std::uint32_t>(world.template particles<S>().size() - 1);
         grid.add(x, bounding);
         entries.push_back({own_type, index});

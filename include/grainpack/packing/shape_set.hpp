@@ -229,6 +229,9 @@ struct SampledParticle {
   std::size_t kind = 0;  ///< index into the set's kinds
   double size = 0.0;     ///< in the set's SizeMeasure, as drawn from the grading
   double volume = 0.0;   ///< of `shape`
+  /// The World tag insertion gives the particle (World::tag; kept in checkpoints and written by
+  /// every writer): set it to tell rock from gravel or one size class from another.
+  std::uint32_t tag = 0;
 };
 
 namespace detail {
