@@ -286,12 +286,7 @@ DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<S
   region.open_top = false;
   region.lower.z() = std::max(container.lower.z(), detail::highest_top(world));
   // Tall enough for the largest grain in any orientation, however few the grains.
-  double largest = 0.0;
-  std::apply([&](const auto&... parts) {
-    ((void)[&](const auto& part) {
-       for (const auto& p : part) largest = std::max(largest, p.shape.bounding_radius());
-     }(parts), ...);
-  }, particles.parts);
+  const double largest = particles.largest_bounding_radius();
   region.upper.z() =
       region.lower.z() + std::max(volume / (e.x() * e.y() * options.insertion_fraction), 2.0 * largest);
   DepositionResult result;

@@ -189,12 +189,7 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
   }
 
   // A periodic pair must touch through one image only (World's rule for its broadphase).
-  double largest = 0.0;
-  std::apply([&](const auto&... parts) {
-    ((void)[&](const auto& part) {
-       for (const auto& p : part) largest = std::max(largest, p.shape.bounding_radius());
-     }(parts), ...);
-  }, particles.parts);
+  const double largest = particles.largest_bounding_radius();
   for (int a = 0; a < 3; ++a) {
     const double needed = 4.0 * (1.0 + world.def().neighbor_skin) * largest;
     if (region.periodic[a] && !(region.upper[a] - region.lower[a] > needed)) {

@@ -372,6 +372,16 @@ struct ParticleMix {
     std::apply([&](const auto&... v) { ((total += detail::volume_of(v)), ...); }, parts);
     return total;
   }
+  /// The largest bounding radius of any particle (0 for none).
+  double largest_bounding_radius() const {
+    double largest = 0.0;
+    std::apply([&](const auto&... v) {
+      ((void)[&](const auto& part) {
+         for (const auto& p : part) largest = std::max(largest, p.shape.bounding_radius());
+       }(v), ...);
+    }, parts);
+    return largest;
+  }
 };
 
 
