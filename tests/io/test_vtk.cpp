@@ -92,6 +92,22 @@ VtpContent read_vtp(const std::filesystem::path& path) {
   return c;
 }
 
+/// The triangles of each particle as its own closed surface, by particle id.
+std::map<std::int64_t, grainpack::TriangleMesh> meshes_by_particle(const VtpContent& c) {
+  std::map<std::int64_t, grainpack::TriangleMesh> by_particle;
+  for (std::size_t k = 0; k < c.polys; ++k) {
+    grainpack::TriangleMesh& m = by_particle[c.particle_id[k]];
+    std::array<int, 3> t;
+    for (int v = 0; v < 3; ++v) {
+      const auto p = static_cast<std::size_t>(c.connectivity[3 * k + v]);
+      m.vertices.emplace_back(c.coordinates[3 * p], c.coordinates[3 * p + 1], c.coordinates[3 * p + 2]);
+      t[v] = static_cast<int>(m.vertices.size()) - 1;
+    }
+    m.triangles.push_back(t);
+  }
+  return by_particle;
+}
+
 }  // namespace
 
 TEST_CASE("VTK: a .vtp file parses back to the particles' meshes and cell data", "[io][vtk]") {
@@ -122,19 +138,9 @@ TEST_CASE("VTK: a .vtp file parses back to the particles' meshes and cell data",
   for (const std::int64_t i : c.connectivity) REQUIRE((i >= 0 && i < static_cast<std::int64_t>(c.points)));
 
   // Group the triangles by particle and measure each closed surface independently.
-  std::map<std::int64_t, grainpack::TriangleMesh> by_particle;
+  std::map<std::int64_t, grainpack::TriangleMesh> by_particle = meshes_by_particle(c);
   std::map<std::int64_t, std::size_t> cell_of;
-  for (std::size_t k = 0; k < c.polys; ++k) {
-    grainpack::TriangleMesh& m = by_particle[c.particle_id[k]];
-    cell_of[c.particle_id[k]] = k;
-    std::array<int, 3> t;
-    for (int v = 0; v < 3; ++v) {
-      const auto p = static_cast<std::size_t>(c.connectivity[3 * k + v]);
-      m.vertices.emplace_back(c.coordinates[3 * p], c.coordinates[3 * p + 1], c.coordinates[3 * p + 2]);
-      t[v] = static_cast<int>(m.vertices.size()) - 1;
-    }
-    m.triangles.push_back(t);
-  }
+  for (std::size_t k = 0; k < c.polys; ++k) cell_of[c.particle_id[k]] = k;
   REQUIRE(by_particle.size() == structure.size());
   view.for_each_particle([&](const auto& shape, const grainpack::ParticleRecord& r) {
     const auto id = static_cast<std::int64_t>(r.id);
@@ -214,19 +220,8 @@ TEST_CASE("VTK: gravel surfaces enclose their grain's exact volume at the defaul
   const VtpContent c = read_vtp(dir / "gravel.vtp");
   CHECK(c.text.find("<!-- grainpack particle surfaces; units: SI (length m,") != std::string::npos);
   CHECK(c.text.find("every surface encloses its grain's exact volume") != std::string::npos);
-  std::map<std::int64_t, grainpack::TriangleMesh> by_particle;
-  for (std::size_t k = 0; k < c.polys; ++k) {
-    const auto id = c.particle_id[k];
-    CHECK(static_cast<std::int64_t>(c.tag[k]) == 10 + id);
-    grainpack::TriangleMesh& m = by_particle[id];
-    std::array<int, 3> t;
-    for (int v = 0; v < 3; ++v) {
-      const auto p = static_cast<std::size_t>(c.connectivity[3 * k + v]);
-      m.vertices.emplace_back(c.coordinates[3 * p], c.coordinates[3 * p + 1], c.coordinates[3 * p + 2]);
-      t[v] = static_cast<int>(m.vertices.size()) - 1;
-    }
-    m.triangles.push_back(t);
-  }
+  for (std::size_t k = 0; k < c.polys; ++k) CHECK(static_cast<std::int64_t>(c.tag[k]) == 10 + c.particle_id[k]);
+  std::map<std::int64_t, grainpack::TriangleMesh> by_particle = meshes_by_particle(c);
   REQUIRE(by_particle.size() == 3);
   for (std::int64_t id = 0; id < 3; ++id) {
     const double exact = grains[id].volume();
