@@ -146,12 +146,16 @@ TEST_CASE("Contact laws: the modulus for a target overlap gives that overlap in 
         const auto hit = collide_head_on(law, mass, mass, radius, speed, t_c / 2000.0);
         INFO("radius " << radius << ", speed " << speed << ", target " << target);
         CHECK(hit.deepest / radius == Approx(target).epsilon(5e-3));
+        // The relative overlap is the same for every radius: the inverse, to rounding.
+        CHECK(grainpack::relative_hertz_impact_overlap(m, speed) == Approx(target).epsilon(1e-12));
       }
     }
   }
   CHECK_THROWS_WITH(grainpack::youngs_modulus_for_overlap(1e-3, 2650.0, 1.0, 0.0),
                     Catch::Contains("relative_overlap"));
   CHECK_THROWS_WITH(grainpack::youngs_modulus_for_overlap(1e-3, 2650.0, -1.0, 0.05),
+                    Catch::Contains("impact_speed"));
+  CHECK_THROWS_WITH(grainpack::relative_hertz_impact_overlap(grainpack::Material{}, -1.0),
                     Catch::Contains("impact_speed"));
 }
 

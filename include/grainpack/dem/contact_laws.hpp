@@ -294,6 +294,18 @@ inline double youngs_modulus_for_overlap(double radius, double density, double i
   return 2.0 * (1.0 - poisson_ratio * poisson_ratio) * effective;
 }
 
+/// Deepest elastic overlap of two like grains of material `m` meeting head-on at `impact_speed`,
+/// relative to their volume-equivalent radius, with the Hertz law (m* = m / 2, R* = r / 2,
+/// E* = E / (2 (1 - nu^2))): the same for every radius, and youngs_modulus_for_overlap inverted.
+/// Damping only lowers it. Throws std::invalid_argument unless the speed is finite and >= 0.
+inline double relative_hertz_impact_overlap(const Material& m, double impact_speed) {
+  constexpr const char* where = "relative_hertz_impact_overlap";
+  detail::require_non_negative(where, "impact_speed", impact_speed);
+  const double unit_mass = m.density * 4.0 / 3.0 * std::numbers::pi;  // radius 1: the ratio is size-free
+  return hertz_impact_overlap(0.5 * unit_mass, 0.5, 0.5 * m.youngs_modulus / (1.0 - m.poisson_ratio * m.poisson_ratio),
+                              impact_speed);
+}
+
 /// Rayleigh time step pi R sqrt(rho / G) / (0.1631 nu + 0.8766), the time a Rayleigh wave takes
 /// to cross a sphere of radius R: the usual stability bound for Hertz contacts (Thornton; Li,
 /// Xu & Thornton 2005, Powder Technol. 160:219). Use a fraction (0.1-0.3) of it.
