@@ -133,6 +133,9 @@ int main(int argc, char** argv) {
     summary.add("dense: status", examples::status_text(r.status), format("%zu steps, %zu pauses", r.steps, r.pauses));
     summary.add("dense: packing fraction (periodic)", format("%.4f", r.packing_fraction),
                 "0.634-0.64 dense random (Scott & Kilgour 1969; Song et al. 2008)");
+    summary.add("dense: solid volume / periodic cube", format("%.4g mm^3 / %.4g mm edge", 1e9 * solid_volume(dense),
+                                                              1e3 * r.container.extent().x()),
+                "their ratio is the packing fraction");
     summary.add("dense: Q6", format("%.4f (%zu bonds)", q6_dense, dense_bonds.size()),
                 format("random bonds %.4f; FCC 0.575, HCP 0.485",
                        1.0 / std::sqrt(static_cast<double>(dense_bonds.size()))));

@@ -521,6 +521,12 @@ inline void add_compaction_rows(Summary& summary, const CompactionRun& run, cons
               options.target_packing_fraction > 0.0 ? format("--target %.3f", options.target_packing_fraction)
                                                     : std::string("until jammed (--target 0)"));
   summary.add("compacted packing fraction (box)", format("%.4f", r.packing_fraction), literature);
+  const grainpack::Vec3 edge = r.container.extent() * scale;
+  summary.add("solid volume / compacted box",
+              format("%.4g %s^3 / %.4g x %.4g x %.4g %s", r.packing_fraction * r.container.volume() * scale * scale * scale,
+                     unit.c_str(), edge.x(), edge.y(), edge.z(), unit.c_str()),
+              "their ratio is the box packing fraction");
+
   summary.add(format("compacted packing fraction (bulk, %.3g %s from walls)", dense.margin * scale, unit.c_str()),
               format("%.4f", dense.bulk_fraction), "no wall zone");
   summary.add("section z = centre: area fraction",
