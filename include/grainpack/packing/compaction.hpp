@@ -305,12 +305,18 @@ class Compaction {
   CompactionState state_;
 };
 
-/// Compacts the World's particles in `container` to the end (see Compaction).
+/// Compacts the World's particles in `container` to the end (see Compaction). Isotropic
+/// compaction shrinks a box; moulds (CylinderContainer, ConvexContainer) are not shrunk but
+/// pressed: compact them with compact_uniaxial (uniaxial.hpp).
 template <Shape... Ws>
 CompactionResult compact(World<Ws...>& world, const Container& container,
                          const CompactionOptions& options = {}) {
   Compaction<Ws...> compaction(world, container, options);
   return compaction.run();
 }
+
+/// Not provided: a mould is compacted with compact_uniaxial, not isotropically as a box.
+template <Shape... Ws, Mould M>
+CompactionResult compact(World<Ws...>& world, const M& mould, const CompactionOptions& options = {}) = delete;
 
 }  // namespace grainpack

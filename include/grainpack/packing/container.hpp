@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -120,6 +122,15 @@ class ConvexContainer {
   /// The corners of the region (each where three or more planes meet).
   const std::vector<Vec3>& vertices() const { return vertices_; }
   double volume() const { return volume_; }
+  /// The smallest axis-aligned box around the region, as a (walled) box Container.
+  Container bounding_box() const {
+    Vec3 lower = vertices_.front(), upper = vertices_.front();
+    for (const Vec3& v : vertices_) {
+      lower = lower.cwiseMin(v);
+      upper = upper.cwiseMax(v);
+    }
+    return Container{lower, upper};
+  }
   /// Whether x lies on the free side of (or on) every plane.
   bool contains(const Vec3& x) const {
     for (const Plane& p : planes_) {
@@ -252,6 +263,11 @@ bool holds(const ConvexContainer& c, const S& shape, const Pose& pose) {
   return true;
 }
 
+/// A mould: a container with a curved or slanted wall, which the protocols fill by rejecting
+/// what it does not hold() rather than by the box's exact extents.
+template <class C>
+concept Mould = std::same_as<C, CylinderContainer> || std::same_as<C, ConvexContainer>;
+
 /// Throws std::invalid_argument unless lower < upper (finite) and open_top is not combined with
 /// a periodic z.
 inline void validate(const Container& c, const char* where = "Container") {
@@ -307,6 +323,40 @@ void require_matching_domain(const World<Ws...>& world, const Container& c, cons
     if (c.periodic[a] && !(d.lower[a] == c.lower[a] && d.upper[a] == c.upper[a])) {
       throw_invalid(where, "the World's periodic domain differs from the container along axis " +
                                std::to_string(a));
+    }
+  }
+}
+
+/// Whether two walls are the same surface of the same material (a cylinder wall's plane is
+/// unused, so the kinds must match first).
+inline bool same_wall(const Wall& a, const Wall& b) {
+  if (a.kind != b.kind || a.material != b.material) return false;
+  if (a.kind == WallKind::cylinder) {
+    return a.cylinder.point == b.cylinder.point && a.cylinder.axis == b.cylinder.axis &&
+           a.cylinder.radius == b.cylinder.radius;
+  }
+  return a.plane.normal == b.plane.normal && a.plane.offset == b.plane.offset;
+}
+
+/// Adds the walls the World does not have yet (same_wall), so that a second pour into the same
+/// container does not double its walls.
+template <Shape... Ws>
+void add_missing_walls(World<Ws...>& world, const std::vector<Wall>& walls) {
+  for (const Wall& wall : walls) {
+    bool present = false;
+    for (const Wall& w : world.walls()) present = present || same_wall(w, wall);
+    if (!present) world.add_wall(wall);
+  }
+}
+
+/// Throws unless the World has no periodic axis: a mould has walls on every side.
+template <Shape... Ws>
+void require_no_periodic_axis(const World<Ws...>& world, const char* where) {
+  const PeriodicDomain& d = world.def().domain;
+  for (int a = 0; a < 3; ++a) {
+    if (d.periodic[a]) {
+      throw_invalid(where, "the World is periodic along axis " + std::to_string(a) +
+                               "; a mould has walls on every side (build the World without periodic axes)");
     }
   }
 }
@@ -422,6 +472,27 @@ double slab_packing_fraction(const World<Ws...>& world, const Container& contain
   });
   const Vec3 e = container.extent();
   return inside / (e.x() * e.y() * (hi - lo));
+}
+
+/// Packing fraction in the slab lo <= x[axis] < hi of the cylinder (world coordinates along its
+/// axis): particle volume inside the slab (as for a box) over pi r^2 (hi - lo). The slab
+/// includes the wall zone at the side wall.
+template <Shape... Ws>
+double slab_packing_fraction(const World<Ws...>& world, const CylinderContainer& container, double lo,
+                             double hi) {
+  constexpr const char* where = "slab_packing_fraction";
+  validate(container, where);
+  detail::require_finite(where, "lo", lo);
+  detail::require_finite(where, "hi", hi);
+  if (!(hi > lo)) detail::throw_invalid(where, "hi - lo", hi - lo, "> 0");
+  double inside = 0.0;
+  detail::for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      inside += detail::slab_volume(set.shape[i], Pose{set.position[i], set.orientation[i]},
+                                    container.axis_direction(), lo, hi);
+    }
+  });
+  return inside / (std::numbers::pi * container.radius * container.radius * (hi - lo));
 }
 
 }  // namespace grainpack

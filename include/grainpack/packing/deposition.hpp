@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -187,13 +188,18 @@ class Settling {
   double wall_seconds_ = 0.0;
 };
 
-/// Bed height, core and bulk packing fractions of a settled bed on the floor of `container`.
-template <Shape... Ws>
-void measure_bed(const World<Ws...>& world, const Container& container, double margin,
-                 DepositionResult& result) {
+namespace detail {
+
+/// Bed height, core and bulk packing fractions of a settled bed on a floor at lower.z(): the
+/// surface is the median, over columns two largest diameters wide laid over the rectangle
+/// [lower, lower + extent] in x and y, of the highest particle top; the floor's cross-section is
+/// `area` and slab_fraction(lo, hi) the packing fraction of the slab lo <= z < hi.
+template <Shape... Ws, class SlabFraction>
+void measure_bed_over(const World<Ws...>& world, const Vec3& lower, const Vec3& extent, double area, double margin,
+                      DepositionResult& result, SlabFraction&& slab_fraction) {
   double largest = 0.0;
   std::vector<std::pair<Vec3, double>> tops;  // centroid and top height
-  detail::for_each_particle_set(world, [&](const auto& set) {
+  for_each_particle_set(world, [&](const auto& set) {
     for (std::size_t i = 0; i < set.size(); ++i) {
       largest = std::max(largest, 2.0 * set.contact_radius[i]);
       const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
@@ -202,13 +208,13 @@ void measure_bed(const World<Ws...>& world, const Container& container, double m
   });
   if (tops.empty()) return;
   if (!(margin > 0.0)) margin = 2.0 * largest;
-  const Vec3 e = container.extent();
+  const Vec3& e = extent;
   const int nx = std::max(1, static_cast<int>(e.x() / (2.0 * largest)));
   const int ny = std::max(1, static_cast<int>(e.y() / (2.0 * largest)));
   std::vector<double> column(static_cast<std::size_t>(nx) * ny, -std::numeric_limits<double>::infinity());
   for (const auto& [x, top] : tops) {
-    const int ix = std::clamp(static_cast<int>((x.x() - container.lower.x()) / e.x() * nx), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>((x.y() - container.lower.y()) / e.y() * ny), 0, ny - 1);
+    const int ix = std::clamp(static_cast<int>((x.x() - lower.x()) / e.x() * nx), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>((x.y() - lower.y()) / e.y() * ny), 0, ny - 1);
     double& c = column[static_cast<std::size_t>(iy) * nx + ix];
     c = std::max(c, top);
   }
@@ -218,15 +224,39 @@ void measure_bed(const World<Ws...>& world, const Container& container, double m
   }
   std::nth_element(filled.begin(), filled.begin() + filled.size() / 2, filled.end());
   const double surface = filled[filled.size() / 2];
-  const double floor = container.lower.z();
+  const double floor = lower.z();
   result.bed_height = surface - floor;
-  result.bulk_packing_fraction = solid_volume(world) / (e.x() * e.y() * result.bed_height);
+  result.bulk_packing_fraction = solid_volume(world) / (area * result.bed_height);
   result.core_lower = floor + margin;
   result.core_upper = surface - margin;
   result.packing_fraction =
-      result.core_upper > result.core_lower
-          ? slab_packing_fraction(world, container, result.core_lower, result.core_upper)
-          : 0.0;
+      result.core_upper > result.core_lower ? slab_fraction(result.core_lower, result.core_upper) : 0.0;
+}
+
+}  // namespace detail
+
+/// Bed height, core and bulk packing fractions of a settled bed on the floor of `container`.
+template <Shape... Ws>
+void measure_bed(const World<Ws...>& world, const Container& container, double margin,
+                 DepositionResult& result) {
+  const Vec3 e = container.extent();
+  detail::measure_bed_over(world, container.lower, e, e.x() * e.y(), margin, result, [&](double lo, double hi) {
+    return slab_packing_fraction(world, container, lo, hi);
+  });
+}
+
+/// The same in a cylinder standing on z (axis 2): columns over its bounding square, the bulk
+/// and core fractions over its cross-section pi r^2 (the core with its wall zone).
+template <Shape... Ws>
+void measure_bed(const World<Ws...>& world, const CylinderContainer& mould, double margin,
+                 DepositionResult& result) {
+  constexpr const char* where = "measure_bed";
+  validate(mould, where);
+  if (mould.axis != 2) detail::throw_invalid(where, "axis", mould.axis, "2 (the bed's floor is at lower z)");
+  const Container square = mould.bounding_box();
+  detail::measure_bed_over(world, square.lower, square.extent(), std::numbers::pi * mould.radius * mould.radius,
+                           margin, result,
+                           [&](double lo, double hi) { return slab_packing_fraction(world, mould, lo, hi); });
 }
 
 namespace detail {
@@ -244,18 +274,18 @@ double highest_top(const World<Ws...>& world) {
   return top;
 }
 
-/// Adds the walls the World does not have yet (same plane and material), so that a second pour
-/// into the same container does not double its walls.
+/// Settles the poured grains (fallen from `fall_height` above the floor at most) and fills
+/// the settling fields of `result`.
 template <Shape... Ws>
-void add_missing_walls(World<Ws...>& world, const std::vector<Wall>& walls) {
-  for (const Wall& wall : walls) {
-    bool present = false;
-    for (const Wall& w : world.walls()) {
-      present = present || (w.plane.normal == wall.plane.normal && w.plane.offset == wall.plane.offset &&
-                            w.material == wall.material);
-    }
-    if (!present) world.add_wall(wall);
-  }
+void settle_poured(World<Ws...>& world, const DepositionOptions& options, double fall_height,
+                   DepositionResult& result) {
+  Settling<Ws...> settling(world, options, fall_height);
+  result.status = settling.run();
+  result.steps = settling.state().steps;
+  result.time = world.time();
+  result.kinetic_energy = world.kinetic_energy();
+  result.overlaps = world.overlap_statistics();
+  result.wall_seconds = settling.wall_seconds();
 }
 
 }  // namespace detail
@@ -292,22 +322,60 @@ DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<S
   DepositionResult result;
   result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
   detail::add_missing_walls(world, container_walls(container, options.insertion.material));
-  Settling<Ws...> settling(world, options, region.upper.z() - container.lower.z());
-  result.status = settling.run();
-  result.steps = settling.state().steps;
-  result.time = world.time();
-  result.kinetic_energy = world.kinetic_energy();
-  result.overlaps = world.overlap_statistics();
-  result.wall_seconds = settling.wall_seconds();
+  detail::settle_poured(world, options, region.upper.z() - container.lower.z(), result);
   measure_bed(world, container, options.core_margin, result);
   return result;
 }
+
+/// Poured packing into a cylinder mould standing on z (axis 2): as into a box (see above), the
+/// cloud inserted in a taller cylinder of the mould's radius above the floor or the grains
+/// already there (insert_random into a mould: every grain wholly inside it), the mould's side
+/// wall and floor added if the World lacks them, its top open (the height is not used), and the
+/// bed measured over its cross-section pi r^2 (measure_bed). The World must have no periodic
+/// axis. Throws std::invalid_argument for an invalid cylinder or an axis other than 2.
+template <Shape... Ws, Shape... Ss>
+DepositionResult deposit(World<Ws...>& world, CylinderContainer mould, ParticleMix<Ss...> particles, Rng& rng,
+                         const DepositionOptions& options = {}) {
+  constexpr const char* where = "deposit";
+  detail::validate_deposition(options, where);
+  mould.open_top = true;
+  validate(mould, where);
+  if (mould.axis != 2) detail::throw_invalid(where, "axis", mould.axis, "2 (gravity is along -z)");
+  detail::require_no_periodic_axis(world, where);
+  if (!(world.gravity().z() < 0.0)) {
+    detail::throw_invalid(where, "gravity.z", world.gravity().z(), "< 0 (the floor is at lower z)");
+  }
+  const double area = std::numbers::pi * mould.radius * mould.radius;
+  CylinderContainer region = mould;
+  region.open_top = false;
+  region.base.z() = std::max(mould.base.z(), detail::highest_top(world));
+  // Tall enough for the largest grain in any orientation, however few the grains.
+  region.height = std::max(particles.volume() / (area * options.insertion_fraction),
+                           2.0 * particles.largest_bounding_radius());
+  DepositionResult result;
+  result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
+  detail::add_missing_walls(world, container_walls(mould, options.insertion.material));
+  detail::settle_poured(world, options, region.base.z() + region.height - mould.base.z(), result);
+  measure_bed(world, mould, options.core_margin, result);
+  return result;
+}
+
+/// Not provided: a convex mould has no single floor to pour onto; pour into a box or a cylinder.
+template <Shape... Ws, Shape... Ss>
+DepositionResult deposit(World<Ws...>& world, const ConvexContainer& mould, ParticleMix<Ss...> particles, Rng& rng,
+                         const DepositionOptions& options = {}) = delete;
 
 /// deposit for particles of one shape type.
 template <Shape... Ws, Shape S>
 DepositionResult deposit(World<Ws...>& world, Container container, std::vector<SampledParticle<S>> particles,
                          Rng& rng, const DepositionOptions& options = {}) {
   return deposit(world, std::move(container), ParticleMix<S>(std::move(particles)), rng, options);
+}
+/// deposit into a cylinder mould for particles of one shape type.
+template <Shape... Ws, Shape S>
+DepositionResult deposit(World<Ws...>& world, CylinderContainer mould, std::vector<SampledParticle<S>> particles,
+                         Rng& rng, const DepositionOptions& options = {}) {
+  return deposit(world, std::move(mould), ParticleMix<S>(std::move(particles)), rng, options);
 }
 
 }  // namespace grainpack

@@ -53,9 +53,9 @@ struct InsertionResult {
   std::size_t attempts = 0;          ///< placements tried in all
   std::vector<std::size_t> ids;      ///< World ids of the placed particles, in insertion order
   double placed_volume = 0.0;        ///< exact solid volume placed
-  /// Solid volume of the grains already in the region (centroid inside) before the call.
+  /// Solid volume of the grains already in the region or mould (centroid inside) before the call.
   double existing_volume = 0.0;
-  double region_packing_fraction = 0.0;  ///< (existing_volume + placed_volume) / region volume
+  double region_packing_fraction = 0.0;  ///< (existing_volume + placed_volume) / region (mould) volume
   bool complete = false;             ///< placed == requested
   bool stopped = false;              ///< the progress callback asked to stop
 };
@@ -116,31 +116,16 @@ double volume_in_region(const World<Ws...>& world, const Container& region) {
   return total;
 }
 
-}  // namespace detail
-
-/// Random sequential insertion of `particles`, of any of the World's shape types, into `region`
-/// (World frame), without overlap, in one order over all of them (by decreasing volume unless
-/// options.largest_first is false; else type by type in draw order): each particle gets a
-/// random orientation and a uniformly random position whose exact extent (support function)
-/// lies inside the region along its walled axes; it is kept only if the exact narrowphase test
-/// (collide) finds it apart from every particle already in the World, of any type, and those
-/// placed before it (bounding-sphere hash first), else redrawn, up to max_attempts_per_particle
-/// times. The region may already hold grains: the reported packing fraction counts them (by
-/// centroid) with the placed ones. Along the region's periodic axes, which must be the World's,
-/// distances are minimum images.
-///
-/// Every random choice comes from `rng`. When a particle finds no place the insertion stops
-/// there: PackingError (placed and requested counts and the fraction reached in it and its
-/// message), or, with throw_on_failure = false, the partial result; the placed particles stay in
-/// the World. Random sequential addition saturates at about 0.38 for spheres (Zhang & Torquato
-/// 2013, PRE 88:053312): insert loosely into a large container and compact (compaction.hpp).
-template <Shape... Ws, Shape... Ss>
-InsertionResult insert_random(World<Ws...>& world, const Container& region, ParticleMix<Ss...> particles,
-                              Rng& rng, const InsertionOptions& options = {}) {
+/// The insertion itself (see insert_random): positions drawn in `region` by the exact extents,
+/// kept if `fits_region(shape, pose)` (a mould's holds) and apart from every grain; the fractions count
+/// `existing_volume` with the placed grains over `region_volume`.
+template <Shape... Ws, Shape... Ss, class Fits>
+InsertionResult insert_random_into(World<Ws...>& world, const Container& region, ParticleMix<Ss...> particles,
+                                   Rng& rng, const InsertionOptions& options, double region_volume,
+                                   double existing_volume, Fits&& fits_region) {
   static_assert(((World<Ws...>::template type_index<Ss> < sizeof...(Ws)) && ...),
                 "insert_random: every shape type of the mix must be one of the World's");
   constexpr const char* where = "insert_random";
-  validate(region, where);
   if (options.max_attempts_per_particle == 0) {
     detail::throw_invalid(where, "max_attempts_per_particle", 0.0, ">= 1");
   }
@@ -158,8 +143,8 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
     }
   }
   InsertionResult result;
-  result.existing_volume = detail::volume_in_region(world, region);
-  result.region_packing_fraction = result.existing_volume / region.volume();
+  result.existing_volume = existing_volume;
+  result.region_packing_fraction = result.existing_volume / region_volume;
   if (particles.size() == 0) {
     result.complete = true;
     return result;
@@ -272,6 +257,7 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
         }
         if (!fits) continue;
         const Pose pose{x, q};
+        if (!fits_region(shape, pose)) continue;
         const bool free = grid.for_each_near(x, bounding, [&](std::uint32_t k, const Vec3& image) {
           const Entry& entry = entries[k];
           bool apart = true;
@@ -297,7 +283,7 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
         placed = true;
       }
     });
-    result.region_packing_fraction = (result.existing_volume + result.placed_volume) / region.volume();
+    result.region_packing_fraction = (result.existing_volume + result.placed_volume) / region_volume;
     const bool report = options.progress.callback &&
                         ((n + 1) % options.progress.interval_steps == 0 || n + 1 == order.size());
     if (report) {
@@ -322,7 +308,7 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
               std::to_string(options.max_attempts_per_particle) +
               " attempts at region packing fraction " +
               detail::to_text(result.region_packing_fraction) + " (all grains in the region, " +
-              detail::to_text(result.existing_volume / region.volume()) +
+              detail::to_text(result.existing_volume / region_volume) +
               " of it there before this call); random sequential insertion saturates near 0.38 "
               "(spheres): use a larger region and compact",
           result.placed, result.requested);
@@ -332,12 +318,74 @@ InsertionResult insert_random(World<Ws...>& world, const Container& region, Part
   return result;
 }
 
+/// Solid volume of the World's particles whose centroid lies in the mould.
+template <Shape... Ws, Mould M>
+double volume_in_region(const World<Ws...>& world, const M& mould) {
+  double total = 0.0;
+  for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      if (mould.contains(set.position[i])) total += set.shape[i].volume();
+    }
+  });
+  return total;
+}
+
+}  // namespace detail
+
+/// Random sequential insertion of `particles`, of any of the World's shape types, into `region`
+/// (World frame), without overlap, in one order over all of them (by decreasing volume unless
+/// options.largest_first is false; else type by type in draw order): each particle gets a
+/// random orientation and a uniformly random position whose exact extent (support function)
+/// lies inside the region along its walled axes; it is kept only if the exact narrowphase test
+/// (collide) finds it apart from every particle already in the World, of any type, and those
+/// placed before it (bounding-sphere hash first), else redrawn, up to max_attempts_per_particle
+/// times. The region may already hold grains: the reported packing fraction counts them (by
+/// centroid) with the placed ones. Along the region's periodic axes, which must be the World's,
+/// distances are minimum images.
+///
+/// Every random choice comes from `rng`. When a particle finds no place the insertion stops
+/// there: PackingError (placed and requested counts and the fraction reached in it and its
+/// message), or, with throw_on_failure = false, the partial result; the placed particles stay in
+/// the World. Random sequential addition saturates at about 0.38 for spheres (Zhang & Torquato
+/// 2013, PRE 88:053312): insert loosely into a large container and compact (compaction.hpp).
+template <Shape... Ws, Shape... Ss>
+InsertionResult insert_random(World<Ws...>& world, const Container& region, ParticleMix<Ss...> particles,
+                              Rng& rng, const InsertionOptions& options = {}) {
+  validate(region, "insert_random");
+  const double existing = detail::volume_in_region(world, region);
+  return detail::insert_random_into(world, region, std::move(particles), rng, options, region.volume(), existing,
+                                    [](const auto&, const Pose&) { return true; });
+}
+
+/// Random sequential insertion into a mould (a cylinder or a convex container), as into a box
+/// (see above) with every grain wholly inside the mould: positions are drawn in its bounding box
+/// and a placement the mould does not hold() counts as a failed attempt. The fractions count
+/// the grains whose centroid lies in the mould over the mould's volume. The World must have no
+/// periodic axis. Throws std::invalid_argument for an invalid cylinder (see validate).
+template <Shape... Ws, Shape... Ss, Mould M>
+InsertionResult insert_random(World<Ws...>& world, const M& mould, ParticleMix<Ss...> particles, Rng& rng,
+                              const InsertionOptions& options = {}) {
+  constexpr const char* where = "insert_random";
+  if constexpr (std::same_as<M, CylinderContainer>) validate(mould, where);  // a convex one is valid when built
+  detail::require_no_periodic_axis(world, where);
+  const double existing = detail::volume_in_region(world, mould);
+  return detail::insert_random_into(world, mould.bounding_box(), std::move(particles), rng, options, mould.volume(),
+                                    existing,
+                                    [&](const auto& shape, const Pose& pose) { return holds(mould, shape, pose); });
+}
+
 /// insert_random for particles of one shape type.
 template <Shape... Ws, Shape S>
 InsertionResult insert_random(World<Ws...>& world, const Container& region,
                               std::vector<SampledParticle<S>> particles, Rng& rng,
                               const InsertionOptions& options = {}) {
   return insert_random(world, region, ParticleMix<S>(std::move(particles)), rng, options);
+}
+/// insert_random into a mould for particles of one shape type.
+template <Shape... Ws, Mould M, Shape S>
+InsertionResult insert_random(World<Ws...>& world, const M& mould, std::vector<SampledParticle<S>> particles,
+                              Rng& rng, const InsertionOptions& options = {}) {
+  return insert_random(world, mould, ParticleMix<S>(std::move(particles)), rng, options);
 }
 
 }  // namespace grainpack

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <type_traits>
 
 #include "grainpack/detail/validate.hpp"
@@ -124,18 +125,24 @@ class UniaxialCompaction {
     validate(container, where);
     detail::require_matching_domain(world, container, where);
     if (container.periodic[2]) detail::throw_invalid(where, "a container periodic along z has no floor for a piston");
+    start(container.lower.z(), container.extent().x() * container.extent().y(),
+          -std::numeric_limits<double>::infinity());
+  }
+  /// The compaction in a cylinder mould standing on z (axis 2): the piston's area is pi r^2. The
+  /// mould's walls the World lacks (container_walls: side, floor and, unless open_top, the lid)
+  /// are added of options.material; the piston is the World's wall facing -z (the lid) if it has
+  /// one, else a wall added at the mould's top, or at the top of the highest grain if that is
+  /// higher. The World must have no periodic axis. Throws std::invalid_argument for an invalid
+  /// cylinder or an axis other than 2.
+  UniaxialCompaction(World<Ws...>& world, const CylinderContainer& mould, const UniaxialOptions& options)
+      : world_(world), options_(options) {
+    validate_options();
+    validate(mould, where);
+    if (mould.axis != 2) detail::throw_invalid(where, "axis", mould.axis, "2 (the piston moves along -z)");
+    detail::require_no_periodic_axis(world, where);
     if (world.size() == 0) detail::throw_invalid(where, "the World has no particles");
-    state_.floor = container.lower.z();
-    state_.area = container.extent().x() * container.extent().y();
-    state_.solid_volume = solid_volume(world);
-    state_.piston = find_or_add_piston();
-    state_.start_fraction = fraction();
-    if (!(height() > 0.0)) detail::throw_invalid(where, "piston height above the floor", height(), "> 0");
-    if (options_.control == PistonControl::stress) {
-      state_.phase = UniaxialState::Phase::hold_stress;
-    } else if (options_.target_packing_fraction > 0.0 && !(options_.target_packing_fraction > state_.start_fraction)) {
-      state_.phase = UniaxialState::Phase::hold_position;  // already there: only relax
-    }
+    detail::add_missing_walls(world, container_walls(mould, options_.material));
+    start(mould.base.z(), std::numbers::pi * mould.radius * mould.radius, mould.base.z() + mould.height);
   }
   /// Continues from `state` (e.g. read from a checkpoint with its World).
   UniaxialCompaction(World<Ws...>& world, const UniaxialState& state, const UniaxialOptions& options)
@@ -193,6 +200,22 @@ class UniaxialCompaction {
  private:
   static constexpr const char* where = "UniaxialCompaction";
 
+  /// The common start: the floor's z, the piston's area and the lowest z the piston may start at.
+  void start(double floor, double area, double lowest_piston) {
+    if (world_.size() == 0) detail::throw_invalid(where, "the World has no particles");
+    state_.floor = floor;
+    state_.area = area;
+    state_.solid_volume = solid_volume(world_);
+    state_.piston = find_or_add_piston(lowest_piston);
+    state_.start_fraction = fraction();
+    if (!(height() > 0.0)) detail::throw_invalid(where, "piston height above the floor", height(), "> 0");
+    if (options_.control == PistonControl::stress) {
+      state_.phase = UniaxialState::Phase::hold_stress;
+    } else if (options_.target_packing_fraction > 0.0 && !(options_.target_packing_fraction > state_.start_fraction)) {
+      state_.phase = UniaxialState::Phase::hold_position;  // already there: only relax
+    }
+  }
+
   void validate_options() const {
     const UniaxialOptions& o = options_;
     if (static_cast<unsigned>(o.control) > static_cast<unsigned>(PistonControl::stress)) {
@@ -234,13 +257,14 @@ class UniaxialCompaction {
     if (o.progress.interval_steps == 0) detail::throw_invalid(where, "progress.interval_steps", 0.0, ">= 1");
   }
 
-  /// The World's first wall facing -z, else a new one just above the highest grain.
-  std::size_t find_or_add_piston() {
+  /// The World's first plane wall facing -z, else a new one just above the highest grain (and
+  /// not below `lowest`).
+  std::size_t find_or_add_piston(double lowest) {
     const auto& walls = world_.walls();
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (walls[w].plane.normal == Vec3(0.0, 0.0, -1.0)) return w;
+      if (walls[w].kind == WallKind::plane && walls[w].plane.normal == Vec3(0.0, 0.0, -1.0)) return w;
     }
-    double top = -std::numeric_limits<double>::infinity();
+    double top = lowest;
     detail::for_each_particle_set(world_, [&](const auto& set) {
       for (std::size_t i = 0; i < set.size(); ++i) {
         const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
@@ -337,6 +361,14 @@ class UniaxialCompaction {
 template <Shape... Ws>
 UniaxialResult compact_uniaxial(World<Ws...>& world, const Container& container, const UniaxialOptions& options) {
   UniaxialCompaction<Ws...> compaction(world, container, options);
+  return compaction.run();
+}
+
+/// Compacts the World's grains in a cylinder mould with a piston to the end (see
+/// UniaxialCompaction): a lab's cylinder mould pressed by its piston.
+template <Shape... Ws>
+UniaxialResult compact_uniaxial(World<Ws...>& world, const CylinderContainer& mould, const UniaxialOptions& options) {
+  UniaxialCompaction<Ws...> compaction(world, mould, options);
   return compaction.run();
 }
 
