@@ -144,3 +144,35 @@ TEST_CASE("Deposition: bad input is rejected", "[packing][deposition]") {
     CHECK_THROWS_WITH(c.run(), Catch::Contains(c.message));
   }
 }
+
+TEST_CASE("Deposition: a pour too soft for its fall is refused before the first step, naming the remedy",
+          "[packing][deposition]") {
+  // 40 spheres of 1 mm into a 5 mm box: a cloud of 4.2 mm (insertion fraction 0.2), fall speed
+  // up to 0.29 m/s. At E = 1e3 Pa two grains would overlap by 0.92 of their radius there, past
+  // the blow-up limit 0.25; the message gives the modulus for 0.05 (youngs_modulus_for_overlap).
+  const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 5e-3), {true, true, false}};
+  Rng rng(5);
+  const auto particles = sample_particles(sphere_set(), uniform_by_volume(1e-3, 1e-3 * (1 + 1e-9)), 40, rng);
+  const double cloud = detail::volume_of(particles) / (25e-6 * 0.2), speed = std::sqrt(2.0 * 9.81 * cloud);
+  Material soft = grain;
+  soft.youngs_modulus = 1e3;
+  REQUIRE(relative_hertz_impact_overlap(soft, speed) > 0.25);
+  World<Sphere> world(with_container(WorldDef{.time_step = 1e-5}, box), {soft});
+  const std::string stiff = detail::to_text(youngs_modulus_for_overlap(1.0, soft.density, speed, 0.05, soft.poisson_ratio));
+  CHECK_THROWS_AS(deposit(world, box, particles, rng), std::invalid_argument);
+  CHECK_THROWS_WITH(deposit(world, box, particles, rng),
+                    Catch::Contains("Material::youngs_modulus of material 0 (1000 Pa) to at least " + stiff) &&
+                        Catch::Contains("WorldDef::max_overlap = 0.25") &&
+                        Catch::Contains("insertion_fraction"));
+  CHECK(world.size() == 0);  // refused before anything was added
+  CHECK(world.walls().empty());
+  // The linear law: the overlap v sqrt(m* / k_n) of the largest grain.
+  World<Sphere> linear(with_container(WorldDef{.time_step = 1e-5, .contact_law = ContactLawKind::linear_spring_dashpot,
+                                               .linear_normal_stiffness = 1e-3},
+                                      box),
+                       {grain});
+  CHECK_THROWS_WITH(deposit(linear, box, particles, rng), Catch::Contains("WorldDef::linear_normal_stiffness"));
+  // Stiff enough: the same pour is accepted and settles.
+  World<Sphere> ok(with_container(WorldDef{.time_step = 8.9e-6, .local_damping = 0.2}, box), {grain});
+  CHECK(deposit(ok, box, particles, rng).status == DepositionStatus::settled);
+}

@@ -71,7 +71,7 @@ std::uint64_t state_hash(const World<Ws...>& world) {
 }
 
 /// 60 spheres of about 1 mm poured into a cylinder of radius 2.5 mm and height 4 mm (a bed of
-/// about 3 mm, so that a piston at the mould's top reaches it soon).
+/// about 3 mm).
 struct SphereBed {
   CylinderContainer mould{2, Vec3(0.0, 0.0, 0.0), 2.5e-3, 4e-3, true};
   World<Sphere> world{WorldDef{.time_step = 8.9e-6, .local_damping = 0.2}, {grain}};
@@ -204,7 +204,9 @@ TEST_CASE("Mould: a piston presses a cylinder's bed to a packing fraction; stres
   options.strain_per_step = 1e-4;
   UniaxialCompaction<Sphere> compaction(bed.world, bed.mould, options);
   const std::size_t piston = compaction.state().piston;
-  CHECK(compaction.height() == Approx(bed.mould.height).epsilon(1e-15));  // starts at the mould's top
+  // An open mould's piston starts on the highest grain.
+  const double start_height = compaction.height();
+  CHECK(start_height == Approx(detail::highest_top(bed.world) - bed.mould.base.z()).epsilon(1e-15));
   CHECK(compaction.state().area == Approx(test_mould::area(bed.mould)).epsilon(1e-15));
   const UniaxialResult r = compaction.run();
   INFO("start " << r.start_packing_fraction << ", end " << r.packing_fraction << " after " << r.steps
@@ -213,7 +215,8 @@ TEST_CASE("Mould: a piston presses a cylinder's bed to a packing fraction; stres
   CHECK(r.packing_fraction == Approx(options.target_packing_fraction).epsilon(1e-9));
   CHECK(r.packing_fraction == Approx(solid_volume(bed.world) / (test_mould::area(bed.mould) * r.piston_height))
                                   .epsilon(1e-12));
-  CHECK(r.start_packing_fraction == Approx(container_packing_fraction(bed.world, bed.mould)).epsilon(1e-12));
+  CHECK(r.start_packing_fraction ==
+        Approx(solid_volume(bed.world) / (test_mould::area(bed.mould) * start_height)).epsilon(1e-12));
   CHECK(r.piston == piston);
   CHECK(r.stress > 0.0);
   CHECK(r.stress == Approx(bed.world.wall_force(piston).z() / test_mould::area(bed.mould)).epsilon(1e-12));

@@ -311,6 +311,20 @@ void for_each_particle_set(const World<Ws...>& world, F&& f) {
   (f(world.template particles<Ws>()), ...);
 }
 
+/// Highest point of the World's particles (exact support along z); -infinity with none.
+template <Shape... Ws>
+double highest_top(const World<Ws...>& world) {
+  double top = -std::numeric_limits<double>::infinity();
+  for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
+      top = std::max(top, set.position[i].z() + up.dot(Vec3(set.shape[i].support(up))));
+    }
+  });
+  return top;
+}
+
+
 /// Throws unless the World's periodic axes and periods are the container's.
 template <Shape... Ws>
 void require_matching_domain(const World<Ws...>& world, const Container& c, const char* where) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -16,6 +17,8 @@
 #include <Eigen/Geometry>
 
 #include "grainpack/detail/validate.hpp"
+#include "grainpack/dem/contact_laws.hpp"
+#include "grainpack/dem/material.hpp"
 #include "grainpack/dem/world.hpp"
 #include "grainpack/packing/container.hpp"
 #include "grainpack/packing/insertion.hpp"
@@ -261,17 +264,39 @@ void measure_bed(const World<Ws...>& world, const CylinderContainer& mould, doub
 
 namespace detail {
 
-/// Highest point of the World's particles (exact support along z); -infinity with none.
+/// Throws std::invalid_argument before a pour whose impacts would pass WorldDef::max_overlap:
+/// grains falling `fall_height` meet at up to sqrt(2 |g| h), and two like grains of the poured
+/// material then overlap elastically by relative_hertz_impact_overlap of their radius (linear
+/// law: v sqrt(m* / k_n) of the largest, `largest_radius`). An estimate from above (damping and
+/// collisions in flight slow them), so a pour it lets pass may still need a stiffer grain.
 template <Shape... Ws>
-double highest_top(const World<Ws...>& world) {
-  double top = -std::numeric_limits<double>::infinity();
-  for_each_particle_set(world, [&](const auto& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
-      top = std::max(top, set.position[i].z() + up.dot(Vec3(set.shape[i].support(up))));
-    }
-  });
-  return top;
+void require_pour_stiffness(const World<Ws...>& world, std::uint32_t material, double fall_height,
+                            double largest_radius, const char* where) {
+  if (material >= world.materials().size()) return;  // insert_random names the bad index
+  const Material& m = world.materials()[material];
+  const WorldDef& def = world.def();
+  const double speed = std::sqrt(2.0 * std::abs(world.gravity().z()) * fall_height);
+  const bool hertz = def.contact_law == ContactLawKind::hertz_mindlin;
+  double overlap = 0.0;
+  if (hertz) {
+    overlap = relative_hertz_impact_overlap(m, speed);
+  } else {
+    const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * std::pow(largest_radius, 3);
+    overlap = speed * std::sqrt(0.5 * mass / def.linear_normal_stiffness) / largest_radius;
+  }
+  if (!(overlap > def.max_overlap)) return;
+  const double aim = 0.2 * def.max_overlap;
+  const std::string remedy =
+      hertz ? "raise Material::youngs_modulus of material " + std::to_string(material) + " (" +
+                  to_text(m.youngs_modulus) + " Pa) to at least " +
+                  to_text(youngs_modulus_for_overlap(1.0, m.density, speed, aim, m.poisson_ratio)) +
+                  " Pa (impacts of " + to_text(aim) + " of the radius: youngs_modulus_for_overlap)"
+            : "raise WorldDef::linear_normal_stiffness (" + to_text(def.linear_normal_stiffness) +
+                  " N/m) to at least " + to_text(def.linear_normal_stiffness * std::pow(overlap / aim, 2)) + " N/m";
+  throw_invalid(where, "grains falling " + to_text(fall_height) + " m meet at up to " + to_text(speed) +
+                           " m/s and would overlap by up to " + to_text(overlap) +
+                           " of their radius, above WorldDef::max_overlap = " + to_text(def.max_overlap) +
+                           ": " + remedy + ", or pour from lower (a larger DepositionOptions::insertion_fraction)");
 }
 
 /// Settles the poured grains (fallen from `fall_height` above the floor at most) and fills
@@ -319,6 +344,8 @@ DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<S
   const double largest = particles.largest_bounding_radius();
   region.upper.z() =
       region.lower.z() + std::max(volume / (e.x() * e.y() * options.insertion_fraction), 2.0 * largest);
+  detail::require_pour_stiffness(world, options.insertion.material, region.upper.z() - region.lower.z(), largest,
+                                 where);
   DepositionResult result;
   result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
   detail::add_missing_walls(world, container_walls(container, options.insertion.material));
@@ -352,6 +379,8 @@ DepositionResult deposit(World<Ws...>& world, CylinderContainer mould, ParticleM
   // Tall enough for the largest grain in any orientation, however few the grains.
   region.height = std::max(particles.volume() / (area * options.insertion_fraction),
                            2.0 * particles.largest_bounding_radius());
+  detail::require_pour_stiffness(world, options.insertion.material, region.height,
+                                 particles.largest_bounding_radius(), where);
   DepositionResult result;
   result.insertion = insert_random(world, region, std::move(particles), rng, options.insertion);
   detail::add_missing_walls(world, container_walls(mould, options.insertion.material));

@@ -125,14 +125,13 @@ class UniaxialCompaction {
     validate(container, where);
     detail::require_matching_domain(world, container, where);
     if (container.periodic[2]) detail::throw_invalid(where, "a container periodic along z has no floor for a piston");
-    start(container.lower.z(), container.extent().x() * container.extent().y(),
-          -std::numeric_limits<double>::infinity());
+    start(container.lower.z(), container.extent().x() * container.extent().y());
   }
   /// The compaction in a cylinder mould standing on z (axis 2): the piston's area is pi r^2. The
   /// mould's walls the World lacks (container_walls: side, floor and, unless open_top, the lid)
   /// are added of options.material; the piston is the World's wall facing -z (the lid) if it has
-  /// one, else a wall added at the mould's top, or at the top of the highest grain if that is
-  /// higher. The World must have no periodic axis. Throws std::invalid_argument for an invalid
+  /// one, else (an open mould) a wall added at the top of the highest grain, as in a box. The
+  /// World must have no periodic axis. Throws std::invalid_argument for an invalid
   /// cylinder or an axis other than 2.
   UniaxialCompaction(World<Ws...>& world, const CylinderContainer& mould, const UniaxialOptions& options)
       : world_(world), options_(options) {
@@ -142,7 +141,7 @@ class UniaxialCompaction {
     detail::require_no_periodic_axis(world, where);
     if (world.size() == 0) detail::throw_invalid(where, "the World has no particles");
     detail::add_missing_walls(world, container_walls(mould, options_.material));
-    start(mould.base.z(), std::numbers::pi * mould.radius * mould.radius, mould.base.z() + mould.height);
+    start(mould.base.z(), std::numbers::pi * mould.radius * mould.radius);
   }
   /// Continues from `state` (e.g. read from a checkpoint with its World).
   UniaxialCompaction(World<Ws...>& world, const UniaxialState& state, const UniaxialOptions& options)
@@ -200,13 +199,13 @@ class UniaxialCompaction {
  private:
   static constexpr const char* where = "UniaxialCompaction";
 
-  /// The common start: the floor's z, the piston's area and the lowest z the piston may start at.
-  void start(double floor, double area, double lowest_piston) {
+  /// The common start: the floor's z and the piston's area.
+  void start(double floor, double area) {
     if (world_.size() == 0) detail::throw_invalid(where, "the World has no particles");
     state_.floor = floor;
     state_.area = area;
     state_.solid_volume = solid_volume(world_);
-    state_.piston = find_or_add_piston(lowest_piston);
+    state_.piston = find_or_add_piston();
     state_.start_fraction = fraction();
     if (!(height() > 0.0)) detail::throw_invalid(where, "piston height above the floor", height(), "> 0");
     if (options_.control == PistonControl::stress) {
@@ -257,20 +256,13 @@ class UniaxialCompaction {
     if (o.progress.interval_steps == 0) detail::throw_invalid(where, "progress.interval_steps", 0.0, ">= 1");
   }
 
-  /// The World's first plane wall facing -z, else a new one just above the highest grain (and
-  /// not below `lowest`).
-  std::size_t find_or_add_piston(double lowest) {
+  /// The World's first plane wall facing -z, else a new one at the top of the highest grain.
+  std::size_t find_or_add_piston() {
     const auto& walls = world_.walls();
     for (std::size_t w = 0; w < walls.size(); ++w) {
       if (walls[w].kind == WallKind::plane && walls[w].plane.normal == Vec3(0.0, 0.0, -1.0)) return w;
     }
-    double top = lowest;
-    detail::for_each_particle_set(world_, [&](const auto& set) {
-      for (std::size_t i = 0; i < set.size(); ++i) {
-        const Vec3 up = set.orientation[i].conjugate() * Vec3::UnitZ();
-        top = std::max(top, set.position[i].z() + up.dot(Vec3(set.shape[i].support(up))));
-      }
-    });
+    const double top = detail::highest_top(world_);
     return world_.add_wall({Plane::through(Vec3(0.0, 0.0, top), -Vec3::UnitZ()), Vec3::Zero(), options_.material});
   }
 
