@@ -62,6 +62,12 @@ foreach(group IN LISTS grainpack_test_groups)
   endforeach()
 endforeach()
 
+# The code the README shows as its API tour is the code the package test builds and runs.
+add_test(NAME "readme: the API tour is examples/consumer/concrete_mix.cpp"
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                 -DSOURCE=${PROJECT_SOURCE_DIR}/examples/consumer/concrete_mix.cpp
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_tour.cmake)
+
 # No include runs upward through the layers of include/grainpack/ (order in tests/layers.cmake).
 # A planted upward include must fail the same script, so the check cannot pass by matching nothing.
 add_test(NAME "layers: no header includes a header of a higher layer"
@@ -105,6 +111,7 @@ if(GRAINPACK_PACKAGE_TESTS)
                    -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_build
                    -DPREFIX=${consumer_prefix}
                    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                   -DMIX_COUNT=120
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
   set_tests_properties("package: installs" PROPERTIES FIXTURES_SETUP grainpack_installed)
   set_tests_properties("package: consumer builds and runs against the installed package"
