@@ -4,7 +4,8 @@
 # No include runs upward: a header of include/grainpack/<layer>/ includes only headers of its
 # own layer or of a lower rank. Layers of equal rank are independent of each other (analysis and
 # grading; packing and structure), so neither may include the other. The top-level headers
-# random.hpp and detail/ are the base; grainpack.hpp, the umbrella, may include everything.
+# random.hpp and detail/ are the base; a module header grainpack/<layer>.hpp belongs to its
+# layer; grainpack.hpp, the umbrella, may include everything.
 #
 #   cmake -DINCLUDE_DIR=<dir holding grainpack/> -P tests/layers.cmake
 #
@@ -34,6 +35,12 @@ function(layer_of path out)
     endif()
   elseif(path STREQUAL "grainpack/grainpack.hpp")
     set(layer umbrella)
+  elseif(path MATCHES "^grainpack/([A-Za-z0-9_]+)\\.hpp$")
+    # A module header (grainpack/shapes.hpp) is of its layer; other top-level headers are base.
+    set(layer ${CMAKE_MATCH_1})
+    if(NOT DEFINED rank_${layer} OR layer STREQUAL "base")
+      set(layer base)
+    endif()
   elseif(path MATCHES "^grainpack/[^/]+$")
     set(layer base)
   else()
