@@ -241,8 +241,9 @@ enum class Table2Column {
 /// The nine polyhedra of Table 2 (polyhedra.hpp), shape i being table2[i].kind made at unit
 /// defining length, with the chosen column's volume proportions. Sample it with sample_mix:
 /// particles are scaled to the drawn sieve size, so the unit size does not matter.
-inline ShapeMix<ConvexPolyhedron> nine_polyhedra_mix(Table2Column column,
-                                                     const SieveSizeOptions& sieve_options = {}) {
+template <class = void>  // a template: compiled only where called
+ShapeMix<ConvexPolyhedron> nine_polyhedra_mix(Table2Column column,
+                                              const SieveSizeOptions& sieve_options = {}) {
   std::vector<ConvexPolyhedron> shapes;
   std::vector<double> proportions;
   shapes.reserve(table2.size());

@@ -24,6 +24,9 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>  // ldlt()
+#include <Eigen/Geometry>  // cross()
+
 #include "grainpack/contact/gjk.hpp"
 #include "grainpack/shapes/concepts.hpp"
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>  // cross()
+
 #include "grainpack/shapes/concepts.hpp"
 
 namespace grainpack::detail {

@@ -144,7 +144,8 @@ class ShapeSet {
 };
 
 /// Monodisperse or graded spheres (every measure is the diameter).
-inline ShapeSet<Sphere> sphere_set() {
+template <class = void>  // a template: compiled only where called
+ShapeSet<Sphere> sphere_set() {
   return ShapeSet<Sphere>({{"Sphere", 1.0, [](Rng&, double d) { return Sphere(0.5 * d); }}},
                           SizeMeasure::sieve_size);
 }
@@ -152,8 +153,9 @@ inline ShapeSet<Sphere> sphere_set() {
 /// The nine polyhedra of Table 2 of He et al. (2015) with the chosen column's volume
 /// proportions, sized by sieve size (the default, as a grading sizes crushed rock) or another
 /// measure. Kinds with proportion 0 are kept (they are never drawn).
-inline ShapeSet<ConvexPolyhedron> nine_polyhedra_set(Table2Column column,
-                                                     SizeMeasure measure = SizeMeasure::sieve_size) {
+template <class = void>  // a template: compiled only where called
+ShapeSet<ConvexPolyhedron> nine_polyhedra_set(Table2Column column,
+                                              SizeMeasure measure = SizeMeasure::sieve_size) {
   const ShapeMix<ConvexPolyhedron> mix = nine_polyhedra_mix(column);
   std::vector<std::string> names;
   for (const Table2Row& row : table2) names.emplace_back(name(row.kind));
@@ -181,8 +183,9 @@ struct GravelEllipsoidSpec {
 
 /// River gravel as ellipsoids with random elongation and flatness (GravelEllipsoidSpec), sized by
 /// sieve size (exact, ellipsoid_sieve_size) by default.
-inline ShapeSet<Ellipsoid> gravel_ellipsoid_set(const GravelEllipsoidSpec& spec = {},
-                                                SizeMeasure measure = SizeMeasure::sieve_size) {
+template <class = void>  // a template: compiled only where called
+ShapeSet<Ellipsoid> gravel_ellipsoid_set(const GravelEllipsoidSpec& spec = {},
+                                         SizeMeasure measure = SizeMeasure::sieve_size) {
   constexpr const char* where = "gravel_ellipsoid_set";
   const auto check_range = [&](const char* lo_name, double lo, const char* hi_name, double hi) {
     if (!(lo > 0.0 && lo <= 1.0)) detail::throw_invalid(where, lo_name, lo, "(0, 1]");
@@ -206,7 +209,8 @@ inline ShapeSet<Ellipsoid> gravel_ellipsoid_set(const GravelEllipsoidSpec& spec 
 /// Cement grains as random octahedra (random_octahedron.hpp, He et al. 2015 section 3), sized by
 /// the longest axis by default as in the paper; equivalent_diameter matches a laser-diffraction
 /// PSD; sieve_size is allowed but costs a search (about 1 ms) per particle.
-inline ShapeSet<ConvexPolyhedron> cement_octahedron_set(
+template <class = void>  // a template: compiled only where called
+ShapeSet<ConvexPolyhedron> cement_octahedron_set(
     const RandomOctahedronSpec& spec = {}, SizeMeasure measure = SizeMeasure::longest_dimension) {
   if (!(spec.variation >= 0.0 && spec.variation < 1.0)) {
     detail::throw_invalid("cement_octahedron_set", "spec.variation", spec.variation, "[0, 1)");
