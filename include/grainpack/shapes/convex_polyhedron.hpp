@@ -35,8 +35,9 @@ inline std::string coordinates_text(const Vec3& p) {
 /// `relative_thickness` times its size counts as flat. Extreme points are found greedily
 /// (farthest from a point, from a line, from a plane), so the thickness is estimated within a
 /// small factor, which is all a tolerance needs.
-inline void require_full_dimension(std::span<const Vec3> points, std::string_view where,
-                                   double relative_thickness) {
+template <class = void>  // a template: compiled only where called
+void require_full_dimension(std::span<const Vec3> points, std::string_view where,
+                            double relative_thickness) {
   const Vec3 origin = points[0];
   std::size_t far = 0;
   double extent = 0.0;
@@ -99,6 +100,7 @@ class ConvexPolyhedron {
   /// duplicated points are ignored). Throws std::invalid_argument for fewer than 4 points, a
   /// non-finite coordinate (naming the point), points without volume (identical, collinear,
   /// coplanar) and any qhull failure.
+  template <class = void>  // a template: qhull's hull is compiled only where called
   static ConvexPolyhedron from_points(std::span<const Vec3> points) {
     constexpr std::string_view where = "ConvexPolyhedron::from_points";
     if (points.size() < 4) {

@@ -209,7 +209,8 @@ constexpr VertexTable polyhedron_vertex_table(PolyhedronKind kind) {
 /// - Hexahedron II (triangular bipyramid): the radius of its circumscribed sphere;
 /// - Heptahedron I (pentagonal prism, height = golden ratio x side): the side of the pentagon;
 /// - Heptahedron II (cube less one corner): the edge of the original cube.
-inline ConvexPolyhedron make_polyhedron(PolyhedronKind kind, double scale = 1.0) {
+template <class = void>  // a template: compiled only where called
+ConvexPolyhedron make_polyhedron(PolyhedronKind kind, double scale = 1.0) {
   detail::require_positive("make_polyhedron", "scale", scale);
   const detail::VertexTable table = detail::polyhedron_vertex_table(kind);
   if (table.empty()) {

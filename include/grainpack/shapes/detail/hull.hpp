@@ -73,7 +73,8 @@ class QhullSession {
 };
 
 /// First lines of a qhull message, for an exception text.
-inline std::string qhull_message_excerpt(const std::string& message) {
+template <class = void>  // a template: compiled only where called
+std::string qhull_message_excerpt(const std::string& message) {
   constexpr std::size_t max_length = 600;
   std::string excerpt = message.substr(0, max_length);
   while (!excerpt.empty() && (excerpt.back() == '\n' || excerpt.back() == ' ')) excerpt.pop_back();
@@ -85,7 +86,8 @@ inline std::string qhull_message_excerpt(const std::string& message) {
 
 /// Orders the boundary edges of one facet into a cycle of vertex indices; empty if they do not
 /// form a single simple cycle.
-inline std::vector<int> chain_ridges(const std::vector<std::pair<int, int>>& ridges) {
+template <class = void>  // a template: compiled only where called
+std::vector<int> chain_ridges(const std::vector<std::pair<int, int>>& ridges) {
   std::vector<int> cycle;
   if (ridges.size() < 3) return cycle;
   std::vector<bool> used(ridges.size(), false);
@@ -114,7 +116,8 @@ inline std::vector<int> chain_ridges(const std::vector<std::pair<int, int>>& rid
 /// `where` and quoting qhull's message. Callers check finiteness and degeneracy first, for
 /// clearer messages, and pass coordinates of order 1 (qhull's determinants overflow for
 /// coordinates near 1e100).
-inline ConvexHull convex_hull(std::span<const Vec3> points, std::string_view where) {
+template <class = void>  // a template: compiled only where called
+ConvexHull convex_hull(std::span<const Vec3> points, std::string_view where) {
   if (points.size() > static_cast<std::size_t>(1 << 30)) {
     throw_invalid(where, "point count", static_cast<double>(points.size()), "at most 2^30");
   }
