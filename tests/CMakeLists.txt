@@ -75,6 +75,15 @@ add_test(NAME "layers: the check rejects a shape header that includes the World"
          COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${layer_fixture} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
 set_tests_properties("layers: the check rejects a shape header that includes the World"
                      PROPERTIES PASS_REGULAR_EXPRESSION "shapes/sphere.hpp:2: shapes/ \\(rank 1\\) includes grainpack/dem/world.hpp")
+# A module header is of its layer: grainpack/shapes.hpp may not include the World either.
+set(module_fixture ${CMAKE_CURRENT_BINARY_DIR}/layer_fixture_module)
+file(CONFIGURE OUTPUT ${module_fixture}/grainpack/shapes.hpp
+     CONTENT "#pragma once\n#include \"grainpack/dem/world.hpp\"\n")
+file(CONFIGURE OUTPUT ${module_fixture}/grainpack/dem/world.hpp CONTENT "#pragma once\n")
+add_test(NAME "layers: the check rejects a shapes module header that includes the World"
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${module_fixture} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set_tests_properties("layers: the check rejects a shapes module header that includes the World"
+                     PROPERTIES PASS_REGULAR_EXPRESSION "grainpack/shapes.hpp:2: shapes/ \\(rank 1\\) includes grainpack/dem/world.hpp")
 
 # Packaging checks (header self-containment, install, consumer project); the sanitizer build
 # turns them off: they test the package, not the code.
