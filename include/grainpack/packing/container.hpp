@@ -168,12 +168,13 @@ class ConvexContainer {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
         for (std::size_t k = j + 1; k < n; ++k) {
-          Mat3 m;
-          m.row(0) = planes_[i].normal.transpose();
-          m.row(1) = planes_[j].normal.transpose();
-          m.row(2) = planes_[k].normal.transpose();
-          if (!(std::abs(m.determinant()) > 1e-12)) continue;
-          const Vec3 x = m.partialPivLu().solve(Vec3(planes_[i].offset, planes_[j].offset, planes_[k].offset));
+          // The three planes' common point by Cramer's rule in cross products (an LU solve would
+          // cost every including translation unit its instantiation).
+          const Vec3 &a = planes_[i].normal, &b = planes_[j].normal, &c = planes_[k].normal;
+          const Vec3 bc = b.cross(c), ca = c.cross(a), ab = a.cross(b);
+          const double determinant = a.dot(bc);
+          if (!(std::abs(determinant) > 1e-12)) continue;
+          const Vec3 x = (planes_[i].offset * bc + planes_[j].offset * ca + planes_[k].offset * ab) / determinant;
           if (!x.allFinite()) continue;
           candidates.push_back(x);
           scale = std::max(scale, x.cwiseAbs().maxCoeff());
