@@ -1,11 +1,12 @@
 #!/bin/sh
-# Compile cost of grainpack's headers and of two host programs: CPU seconds (user time) and peak
+# Compile cost of grainpack's headers and of host programs: CPU seconds (user time) and peak
 # memory of one compiler run each, printed as a Markdown table. A header row compiles a file
 # that includes only that header (-fsyntax-only: parsing and template instantiation, which is
 # all a header costs); a program row compiles the whole program to an object file (-c), as a
-# build would. Programs: the consumer example (examples/consumer/main.cpp) as written (it
-# includes grainpack.hpp) and with the module headers it needs instead; the crushed-rock mix
-# packing example (examples/pack_crushed_rock.cpp) with its own includes and with grainpack.hpp.
+# build would. Programs: the two consumer examples (examples/consumer: the shape tour and the
+# README's concrete mix tour) with the module headers they include and with grainpack.hpp, and
+# the crushed-rock packing example (examples/pack_crushed_rock.cpp) with its own includes and
+# with grainpack.hpp. A "-" is a program a revision cannot compile (it lacks the API).
 #
 #   benchmarks/compile_cost.sh [REV...]
 #
@@ -83,19 +84,26 @@ for m in shapes analysis grading contact dem packing structure io grainpack; do
   header "grainpack/$m.hpp"
 done
 
-# The host programs, written into each tree's scratch copy; quoted includes resolve through
-# -I examples.
+# The host programs: this work tree's consumer examples (examples/consumer: the shape tour
+# main.cpp and the README's concrete mix tour), compiled against each revision's headers as
+# written (with the module headers they need) and with grainpack.hpp instead; pack_crushed_rock
+# of each revision with its own includes and with grainpack.hpp. Quoted includes resolve
+# through -I examples.
+umbrella() {
+  { echo '#include <grainpack/grainpack.hpp>'; grep -v '^#include <grainpack/' "$1"; } > "$2"
+}
+mkdir -p "$scratch/programs"
+umbrella "$root/examples/consumer/main.cpp" "$scratch/programs/shapes_umbrella.cpp"
+umbrella "$root/examples/consumer/concrete_mix.cpp" "$scratch/programs/mix_umbrella.cpp"
 i=0
 while [ $i -lt $n ]; do
   i=$((i + 1))
-  tree=$scratch/tree$i
-  mkdir -p "$scratch/programs$i"
-  sed 's|#include <grainpack/grainpack.hpp>|#include <grainpack/shapes.hpp>\n#include <grainpack/analysis.hpp>\n#include <grainpack/contact.hpp>|' \
-    "$tree/examples/consumer/main.cpp" > "$scratch/programs$i/consumer_modules.cpp"
-  { echo '#include <grainpack/grainpack.hpp>'; cat "$tree/examples/pack_crushed_rock.cpp"; } \
-    > "$scratch/programs$i/rock_umbrella.cpp"
+  { echo '#include <grainpack/grainpack.hpp>'; cat "$scratch/tree$i/examples/pack_crushed_rock.cpp"; } \
+    > "$scratch/rock_umbrella$i.cpp"
 done
-row "consumer example, grainpack.hpp" -c "%T/examples/consumer/main.cpp"
-row "consumer example, shapes + analysis + contact modules" -c "$scratch/programs%N/consumer_modules.cpp"
+row "consumer shape tour, grainpack.hpp" -c "$scratch/programs/shapes_umbrella.cpp"
+row "consumer shape tour, its modules (shapes, analysis, contact)" -c "$root/examples/consumer/main.cpp"
+row "README concrete mix tour, grainpack.hpp" -c "$scratch/programs/mix_umbrella.cpp"
+row "README concrete mix tour, its modules (io, packing, structure)" -c "$root/examples/consumer/concrete_mix.cpp"
 row "pack_crushed_rock, its own includes" -c "%T/examples/pack_crushed_rock.cpp"
-row "pack_crushed_rock, grainpack.hpp" -c "$scratch/programs%N/rock_umbrella.cpp"
+row "pack_crushed_rock, grainpack.hpp" -c "$scratch/rock_umbrella%N.cpp"

@@ -2,8 +2,9 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <grainpack/grainpack.hpp>
+#include <grainpack/io.hpp>  // or grainpack/grainpack.hpp: everything, slower to compile
+#include <grainpack/packing.hpp>
+#include <grainpack/structure.hpp>
 using namespace grainpack;
 
 int main(int argc, char** argv) {

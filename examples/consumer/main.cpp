@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include <grainpack/grainpack.hpp>
+#include <grainpack/analysis.hpp>
+#include <grainpack/contact.hpp>
+#include <grainpack/shapes.hpp>
 
 int main() {
   using namespace grainpack;
