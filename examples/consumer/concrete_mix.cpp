@@ -18,13 +18,13 @@ int main(int argc, char** argv) {
   Rng rng(2015);
   ParticleMix mix = sample_particles(shapes, grading, count, rng);
   for (auto& grain : mix.of<Ellipsoid>()) grain.tag = 1;  // tag 0: rock, 1: gravel
-  // A cylinder mould, open at the top: 100 mm across for 1500 grains; grains stiff enough for the fall.
+  // A cylinder mould, open at the top, 100 mm across for 1500 grains; grains stiff enough for the
+  // fall (deposit checks), local damping to settle quickly (quasi-static: it is not a physical loss).
   const CylinderContainer mould{.radius = 0.05 * std::cbrt(count / 1500.0), .height = 0.4, .open_top = true};
-  World<ConvexPolyhedron, Ellipsoid> world(WorldDef{}, {Material{.youngs_modulus = 5e7}});
+  World<ConvexPolyhedron, Ellipsoid> world(WorldDef{.local_damping = 0.2}, {Material{.youngs_modulus = 5e7}});
   const DepositionResult pour = deposit(world, mould, std::move(mix), rng);
   // A piston presses the bed to 2 kPa, gravity on.
-  const UniaxialResult press =
-      compact_uniaxial(world, mould, {.control = PistonControl::stress, .target_stress = 2e3});
+  const UniaxialResult press = compact_uniaxial(world, mould, {.control = PistonControl::stress, .target_stress = 2e3});
   // Packing fraction against the distance from the mould's wall (the wall effect), 2 mm shells.
   const CylinderPackingProfile profile = cylinder_packing_profile(
       world, CylinderSurface::through(mould.base, Vec3::UnitZ(), mould.radius), 0.0, press.piston_height, 2e-3, 10);
