@@ -53,7 +53,7 @@ TEST_CASE("Deposition: a small bed settles on the floor under gravity", "[packin
   CHECK(r.overlaps.max_relative < 0.05);
 }
 
-TEST_CASE("Deposition: a second pour lands on the first; the measures count every grain", "[packing][deposition]") {
+TEST_CASE("Deposition: a second pour lands on the first, the measures count every grain", "[packing][deposition]") {
   const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 5e-3), {true, true, false}};
   World<Sphere> world(with_container(WorldDef{.time_step = 8.9e-6, .local_damping = 0.2}, box), {grain});
   Rng rng(7);

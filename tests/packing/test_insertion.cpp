@@ -316,7 +316,7 @@ TEST_CASE("Insertion: ellipsoids and polyhedra in one call, largest first across
   CHECK(r.region_packing_fraction == Approx(solid_volume(world) / box.volume()).epsilon(1e-12));
 }
 
-TEST_CASE("Insertion: a second call into an occupied region places grains; the fraction counts all",
+TEST_CASE("Insertion: a second call into an occupied region places grains, the fraction counts all",
           "[packing][insertion]") {
   const Container box{Vec3::Zero(), Vec3(10.0, 10.0, 10.0)};
   World<Sphere, Ellipsoid> world;

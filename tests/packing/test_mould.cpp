@@ -148,7 +148,7 @@ TEST_CASE("Mould: insertion into a cylinder (any axis) or a convex mould puts ev
   }
 }
 
-TEST_CASE("Mould: a mixed pour into a cylinder settles inside it; a second pour lands on the first",
+TEST_CASE("Mould: a mixed pour into a cylinder settles inside it, a second pour lands on the first",
           "[packing][mould][deposition]") {
   // D / d = 7: a narrow lab mould in grain diameters.
   const CylinderContainer mould{2, Vec3(1e-3, 2e-3, -1e-3), 3.5e-3, 10e-3, true};
@@ -194,7 +194,7 @@ TEST_CASE("Mould: a mixed pour into a cylinder settles inside it; a second pour 
         Approx(solid_volume(world) / (test_mould::area(mould) * second.bed_height)).epsilon(1e-12));
 }
 
-TEST_CASE("Mould: a piston presses a cylinder's bed to a packing fraction; stress = force / (pi r^2)",
+TEST_CASE("Mould: a piston presses a cylinder's bed to a packing fraction, stress = force / (pi r^2)",
           "[packing][mould][uniaxial]") {
   test_mould::SphereBed bed;
   REQUIRE(bed.poured.status == DepositionStatus::settled);

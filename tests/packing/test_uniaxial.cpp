@@ -115,7 +115,7 @@ TEST_CASE("Uniaxial: a poured bed of polyhedra pressed to a target stress", "[pa
 }
 
 
-TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress; same bits on 1 and 2 threads",
+TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress, same bits on 1 and 2 threads",
           "[packing][uniaxial][deposition]") {
   const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 8e-3), {true, true, false}};
   const Grading grading = uniform_by_volume(0.9e-3, 1.1e-3);

@@ -8,6 +8,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -324,7 +325,6 @@ double highest_top(const World<Ws...>& world) {
   });
   return top;
 }
-
 
 /// Throws unless the World's periodic axes and periods are the container's.
 template <Shape... Ws>
