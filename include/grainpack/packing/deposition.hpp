@@ -323,7 +323,9 @@ void settle_poured(World<Ws...>& world, const DepositionOptions& options, double
 /// under the World's gravity (along -z) until the kinetic energy criterion. The bed measures
 /// count all grains present. The container's upper z is not used: its side walls are infinite
 /// planes and its top is open, so the cloud may start above it. The walls are of the particles'
-/// material (options.insertion.material). Every random choice comes from `rng`.
+/// material (options.insertion.material). Every random choice comes from `rng`. Before anything
+/// is added, a pour whose fall would overlap grains past WorldDef::max_overlap is refused with
+/// std::invalid_argument naming the stiffness to use (require_pour_stiffness).
 template <Shape... Ws, Shape... Ss>
 DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<Ss...> particles, Rng& rng,
                          const DepositionOptions& options = {}) {
@@ -359,7 +361,8 @@ DepositionResult deposit(World<Ws...>& world, Container container, ParticleMix<S
 /// already there (insert_random into a mould: every grain wholly inside it), the mould's side
 /// wall and floor added if the World lacks them, its top open (the height is not used), and the
 /// bed measured over its cross-section pi r^2 (measure_bed). The World must have no periodic
-/// axis. Throws std::invalid_argument for an invalid cylinder or an axis other than 2.
+/// axis. Throws std::invalid_argument for an invalid cylinder, an axis other than 2 or a pour
+/// too soft for its fall (as into a box).
 template <Shape... Ws, Shape... Ss>
 DepositionResult deposit(World<Ws...>& world, CylinderContainer mould, ParticleMix<Ss...> particles, Rng& rng,
                          const DepositionOptions& options = {}) {
