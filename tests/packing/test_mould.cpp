@@ -9,12 +9,12 @@
 
 #include <catch2/catch.hpp>
 
-#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/io/checkpoint.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/deposition.hpp"
 #include "grainpack/packing/insertion.hpp"
 #include "grainpack/packing/uniaxial.hpp"
+#include "support/motion_hash.hpp"
 
 using namespace grainpack;
 
@@ -54,20 +54,6 @@ std::size_t not_held(const World<Ws...>& world, const M& mould) {
     }
   });
   return count;
-}
-
-/// FNV-1a over positions, orientations and velocities, type by type.
-template <Shape... Ws>
-std::uint64_t state_hash(const World<Ws...>& world) {
-  detail::Fnv1a64 h;
-  detail::for_each_particle_set(world, [&](const auto& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      h.doubles(set.position[i].data(), 3);
-      h.doubles(set.orientation[i].coeffs().data(), 4);
-      h.doubles(set.velocity[i].data(), 3);
-    }
-  });
-  return h.value();
 }
 
 /// 60 spheres of about 1 mm poured into a cylinder of radius 2.5 mm and height 4 mm (a bed of
@@ -230,7 +216,7 @@ TEST_CASE("Mould: a piston in a cylinder continues from a checkpoint bit for bit
   test_mould::SphereBed bed;
   REQUIRE(bed.poured.status == DepositionStatus::settled);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("grainpack_mould_" + std::to_string(test_mould::state_hash(bed.world)));
+                                    ("grainpack_mould_" + std::to_string(grainpack_test::motion_hash(bed.world)));
   std::filesystem::create_directories(dir);
   save_checkpoint(dir / "poured.gpck", bed.world);
   UniaxialOptions options;
@@ -262,7 +248,7 @@ TEST_CASE("Mould: a piston in a cylinder continues from a checkpoint bit for bit
   CHECK(rest.steps == whole.steps);
   CHECK(rest.stress == whole.stress);
   CHECK(rest.packing_fraction == whole.packing_fraction);
-  CHECK(test_mould::state_hash(second) == test_mould::state_hash(whole_world));
+  CHECK(grainpack_test::motion_hash(second) == grainpack_test::motion_hash(whole_world));
 }
 
 TEST_CASE("Mould: bad moulds are rejected naming the parameter and the allowed values", "[packing][mould]") {

@@ -8,30 +8,16 @@
 
 #include <catch2/catch.hpp>
 
-#include "grainpack/detail/fnv1a.hpp"
 #include "grainpack/packing/compaction.hpp"
 #include "grainpack/packing/deposition.hpp"
 #include "grainpack/packing/uniaxial.hpp"
+#include "support/motion_hash.hpp"
 
 using namespace grainpack;
 
 namespace test_uniaxial {
 
 const Material grain{2650.0, 1e7, 0.3, 0.5, 0.5, 0.0};
-
-/// FNV-1a over positions, orientations and velocities, type by type.
-template <Shape... Ws>
-std::uint64_t state_hash(const World<Ws...>& world) {
-  detail::Fnv1a64 h;
-  detail::for_each_particle_set(world, [&](const auto& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      h.doubles(set.position[i].data(), 3);
-      h.doubles(set.orientation[i].coeffs().data(), 4);
-      h.doubles(set.velocity[i].data(), 3);
-    }
-  });
-  return h.value();
-}
 
 /// Vertical force of the grains on wall `wall` summed from the contact records, N.
 template <Shape... Ws>
@@ -114,7 +100,6 @@ TEST_CASE("Uniaxial: a poured bed of polyhedra pressed to a target stress", "[pa
   CHECK(test_uniaxial::wall_load(bed.world, r.piston) / bed.area() == Approx(r.stress).epsilon(1e-9));
 }
 
-
 TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress, same bits on 1 and 2 threads",
           "[packing][uniaxial][deposition]") {
   const Container box{Vec3::Zero(), Vec3(5e-3, 5e-3, 8e-3), {true, true, false}};
@@ -146,7 +131,7 @@ TEST_CASE("Uniaxial: a mixed pour, then the servo holds a stress, same bits on 1
     CHECK(pressed.status == UniaxialStatus::reached_stress);
     CHECK(pressed.stress == Approx(options.target_stress).epsilon(options.stress_tolerance));
     CHECK(pressed.packing_fraction > pressed.start_packing_fraction);
-    return Outcome{test_uniaxial::state_hash(world), pressed};
+    return Outcome{grainpack_test::motion_hash(world), pressed};
   };
   const Outcome one = run(1), two = run(2);
   CHECK(one.hash == two.hash);
