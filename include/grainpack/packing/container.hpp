@@ -466,6 +466,26 @@ double container_packing_fraction(const World<Ws...>& world, const ConvexContain
   return solid_volume(world) / container.volume();  // validated when constructed
 }
 
+namespace detail {
+
+/// Solid volume of the World's particles between lo <= x.axis < hi (slab_volume of each);
+/// throws std::invalid_argument unless lo < hi, both finite.
+template <Shape... Ws>
+double slab_solid_volume(const World<Ws...>& world, const Vec3& axis, double lo, double hi, const char* where) {
+  require_finite(where, "lo", lo);
+  require_finite(where, "hi", hi);
+  if (!(hi > lo)) throw_invalid(where, "hi - lo", hi - lo, "> 0");
+  double inside = 0.0;
+  for_each_particle_set(world, [&](const auto& set) {
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      inside += slab_volume(set.shape[i], Pose{set.position[i], set.orientation[i]}, axis, lo, hi);
+    }
+  });
+  return inside;
+}
+
+}  // namespace detail
+
 /// Packing fraction in the horizontal slab lo <= z < hi of the container's cross-section:
 /// particle volume inside the slab (detail::slab_volume: exact for spheres, ellipsoids and
 /// polytopes) over the slab volume. Along periodic axes the slab spans the period, so there is
@@ -475,16 +495,7 @@ double slab_packing_fraction(const World<Ws...>& world, const Container& contain
                              double hi) {
   constexpr const char* where = "slab_packing_fraction";
   validate(container, where);
-  detail::require_finite(where, "lo", lo);
-  detail::require_finite(where, "hi", hi);
-  if (!(hi > lo)) detail::throw_invalid(where, "hi - lo", hi - lo, "> 0");
-  double inside = 0.0;
-  detail::for_each_particle_set(world, [&](const auto& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      inside += detail::slab_volume(set.shape[i], Pose{set.position[i], set.orientation[i]},
-                                    Vec3::UnitZ(), lo, hi);
-    }
-  });
+  const double inside = detail::slab_solid_volume(world, Vec3::UnitZ(), lo, hi, where);
   const Vec3 e = container.extent();
   return inside / (e.x() * e.y() * (hi - lo));
 }
@@ -497,16 +508,7 @@ double slab_packing_fraction(const World<Ws...>& world, const CylinderContainer&
                              double hi) {
   constexpr const char* where = "slab_packing_fraction";
   validate(container, where);
-  detail::require_finite(where, "lo", lo);
-  detail::require_finite(where, "hi", hi);
-  if (!(hi > lo)) detail::throw_invalid(where, "hi - lo", hi - lo, "> 0");
-  double inside = 0.0;
-  detail::for_each_particle_set(world, [&](const auto& set) {
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      inside += detail::slab_volume(set.shape[i], Pose{set.position[i], set.orientation[i]},
-                                    container.axis_direction(), lo, hi);
-    }
-  });
+  const double inside = detail::slab_solid_volume(world, container.axis_direction(), lo, hi, where);
   return inside / (std::numbers::pi * container.radius * container.radius * (hi - lo));
 }
 
