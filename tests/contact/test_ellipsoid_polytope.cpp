@@ -253,6 +253,48 @@ TEST_CASE("collide: ellipsoid against polytope, random poses from deep to apart"
   }
 }
 
+TEST_CASE("collide: ellipsoid against a polytope beyond the separating-axis limits", "[contact]") {
+  // A scanned grain's hull (150 points on a rough sphere, far more than 64 vertices and faces)
+  // goes to the certified GJK/EPA. Reference as above; tolerance 1e-9 of the pair size (the
+  // certified path promises 1e-10 when it answers overlap). Both orders compute with the
+  // ellipsoid first, so they agree bit for bit. libccd's EPA, the path before, was 1.8e-3 off on
+  // a fuzzed pair at size ratio 1e93 : 1 (tests/fuzz/corpus/narrowphase/).
+  Rng rng(150);
+  std::vector<Vec3> points;
+  for (int k = 0; k < 150; ++k) points.push_back(random_unit_vector(rng) * uniform(rng, 0.35, 0.45));
+  const ConvexPolyhedron grain = ConvexPolyhedron::from_points(points);
+  REQUIRE_FALSE(detail::sat_fits(grain));
+  for (const Ellipsoid& e : {Ellipsoid(0.5, 0.3, 0.2), Ellipsoid(0.5, 5e-3, 5e-3), Ellipsoid(0.05, 0.04, 0.03)}) {
+    const double reach = e.bounding_radius() + grain.bounding_radius();
+    const double smaller = std::min(e.bounding_radius(), grain.bounding_radius());
+    for (const double relative_depth : {1e-6, 1e-2, 0.1, 0.5}) {
+      Pose pe, pg;
+      pe.orientation = random_orientation(rng);
+      pg.orientation = random_orientation(rng);
+      const Vec3 u = random_unit_vector(rng);
+      const double target = relative_depth * smaller;
+      double lo = 0.0, hi = reach;
+      for (int k = 0; k < 80; ++k) {
+        const double middle = 0.5 * (lo + hi);
+        pg.position = middle * u;
+        const Contact probe = collide(e, pe, grain, pg);
+        (probe.status == ContactStatus::overlap && probe.depth > target ? lo : hi) = middle;
+      }
+      pg.position = lo * u;
+      const Contact contact = collide(e, pe, grain, pg);
+      const Contact swapped = collide(grain, pg, e, pe);
+      const double reference = static_cast<double>(reference_depth(e, pe, grain, pg));
+      INFO("semi-axes " << e.semi_axes().transpose() << ", relative depth " << relative_depth << ", reference "
+                        << reference << ", ours " << contact.depth);
+      REQUIRE(contact.status == ContactStatus::overlap);
+      CHECK(std::abs(contact.depth - reference) <= 1e-9 * reach);
+      CHECK(swapped.status == contact.status);
+      CHECK(swapped.depth == contact.depth);
+      CHECK(swapped.normal == -contact.normal);
+    }
+  }
+}
+
 TEST_CASE("collide: gravel against crushed rock that libccd failed on is resolved exactly", "[contact]") {
   // The pair of a mixed pour (Table 2 polyhedra with gravel ellipsoids, step 1834) that libccd
   // answered "failed" with its 11.7 mm bound as the depth; the World applied it and blew up.

@@ -55,9 +55,9 @@ double inradius(const ConvexPolyhedron& p) {
 ///   double precision (c/a below 1e-16) has a kink there, and the depth is then off by up to
 ///   about 1e-8 L.
 /// - An ellipsoid and a polytope up to the separating-axis limits: exact by enumeration of the
-///   polytope's features (contact/ellipsoid_polytope.hpp).
-/// - libccd EPA (polytopes beyond the separating-axis limits, with an ellipsoid or another
-///   polytope): approximate on smooth shapes (narrowphase_findings.md: about 1e-4).
+///   polytope's features (contact/ellipsoid_polytope.hpp); beyond them the certified GJK/EPA,
+///   1e-10 L when it answers overlap (contact/epa.hpp).
+/// - libccd EPA (two polytopes, one beyond the separating-axis limits): 1e-3 leaves room.
 double path_tolerance(const AnyShape& a, const AnyShape& b) {
   const auto small_polytope = [](const AnyShape& s) {
     const auto* p = std::get_if<ConvexPolyhedron>(&s);
@@ -68,7 +68,7 @@ double path_tolerance(const AnyShape& a, const AnyShape& b) {
   const bool polytope = std::holds_alternative<ConvexPolyhedron>(a) ||
                         std::holds_alternative<ConvexPolyhedron>(b);
   const bool sphere = std::holds_alternative<Sphere>(a) || std::holds_alternative<Sphere>(b);
-  if (ellipsoid && polytope) return small_polytope(a) && small_polytope(b) ? 1e-9 : 1e-3;
+  if (ellipsoid && polytope) return 1e-9;
   if (ellipsoid) return 1e-7;
   if (sphere) return 1e-9;
   return small_polytope(a) && small_polytope(b) ? 1e-9 : 1e-3;

@@ -209,9 +209,11 @@ struct PairHint {
 /// cheap; (2) with `method == automatic`, an exact path chosen at compile time when the pair has
 /// one: sphere-sphere in closed form; two ellipsoids (types with `semi_axes()`), or an ellipsoid
 /// and a Sphere, by Newton on the support function; two Polytopes (up to 64 vertices and faces
-/// each) by separating axes; a Sphere and anything else by GJK distance minus the radius;
-/// polytopes beyond the separating-axis limits by libccd GJK/EPA; (3) any other pair (a host
-/// type meeting `Shape`) by the certified GJK/EPA of contact/epa.hpp. `method` = gjk_epa or mpr
+/// each) by separating axes, an ellipsoid and such a Polytope by enumerating its features; a
+/// Sphere and anything else by GJK distance minus the radius; two polytopes beyond the
+/// separating-axis limits by libccd GJK/EPA (exact on polytopes); (3) any other pair (a host
+/// type meeting `Shape`, or an ellipsoid and a polytope beyond the limits) by the certified
+/// GJK/EPA of contact/epa.hpp. `method` = gjk_epa or mpr
 /// forces libccd after (1), `certified` the certified path, for measurement.
 ///
 /// Result: status overlap with depth = minimum translation distance (> 0; MPR's is along the
@@ -247,12 +249,14 @@ Contact collide(const A& a, const Pose& pa, const B& b, const Pose& pb,
     bool handled = false;
     const Contact contact = detail::ellipsoid_polytope_contact(Vec3(a.semi_axes()), pa, b, pb, handled);
     if (handled) return contact;
-    return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
+    // libccd's EPA is 1e-4 on a smooth shape and worse at wide size ratios (2e-3 at 1e93:1).
+    return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::certified, settings);
   } else if constexpr (Polytope<A> && detail::EllipsoidLike<B>) {
     bool handled = false;
     const Contact contact = detail::ellipsoid_polytope_contact(Vec3(b.semi_axes()), pb, a, pa, handled);
     if (handled) return detail::swapped(contact);
-    return detail::general_collide(a, pa, b, pb, NarrowphaseMethod::gjk_epa, settings);
+    // Ellipsoid first in both orders, so the two orders agree bit for bit.
+    return detail::swapped(detail::general_collide(b, pb, a, pa, NarrowphaseMethod::certified, settings));
   } else if constexpr (Polytope<A> && Polytope<B>) {
     bool handled = false;
     const Contact contact =
