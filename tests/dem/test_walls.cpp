@@ -110,7 +110,7 @@ void check_contact(const S& shape, const Pose& pose, const CylinderSurface& c, R
   if (expected < tolerance) return;  // grazing: either answer
   REQUIRE(contact.status == ContactStatus::overlap);
   CHECK(contact.depth == Approx(expected).margin(tolerance).epsilon(0));
-  CHECK(contact.normal.norm() == Approx(1.0).margin(1e-14));
+  CHECK(contact.normal.norm() == Approx(1.0).margin(1e-14).epsilon(0));
   CHECK(std::abs(contact.normal.dot(c.axis)) < 1e-12);
   const Mat3 rotation = pose.orientation.toRotationMatrix();
   const Vec3 along = pose.position + rotation * Vec3(shape.support(Vec3(rotation.transpose() * contact.normal)));
@@ -187,7 +187,7 @@ TEST_CASE("Cylinder wall: a sphere's depth is the closed form, also on the axis 
       const Contact contact = collide_cylinder(Sphere(r), pose, c);
       if (contact.status == ContactStatus::overlap) {
         // Midway through the overlap, on the centre's radial line.
-        CHECK(c.radial(contact.point).norm() == Approx(c.radius + 0.5 * contact.depth).margin(1e-12 * c.radius));
+        CHECK(c.radial(contact.point).norm() == Approx(c.radius + 0.5 * contact.depth).margin(1e-12 * c.radius).epsilon(0));
         CHECK((c.radial(contact.point).normalized() - contact.normal).norm() < 1e-12);
       }
     }
@@ -196,11 +196,11 @@ TEST_CASE("Cylinder wall: a sphere's depth is the closed form, also on the axis 
   const CylinderSurface c = CylinderSurface::through(Vec3::Zero(), Vec3::UnitZ(), 1.0);
   const Contact off = collide_cylinder(Sphere(1.05), Pose{Vec3(1e-9, 0.0, 0.0)}, c);
   REQUIRE(off.status == ContactStatus::overlap);
-  CHECK(off.depth == Approx(0.05 + 1e-9).margin(1e-15));
-  CHECK(off.normal.x() == Approx(1.0).margin(1e-15));
+  CHECK(off.depth == Approx(0.05 + 1e-9).margin(1e-15).epsilon(0));
+  CHECK(off.normal.x() == Approx(1.0).margin(1e-15).epsilon(0));
   const Contact centred = collide_cylinder(Sphere(1.05), Pose{Vec3::Zero()}, c);
   REQUIRE(centred.status == ContactStatus::overlap);
-  CHECK(centred.depth == Approx(0.05).margin(1e-15));
+  CHECK(centred.depth == Approx(0.05).margin(1e-15).epsilon(0));
   CHECK(std::abs(centred.normal.z()) < 1e-15);
 }
 
@@ -225,7 +225,7 @@ TEST_CASE("Cylinder wall: a polytope's depth is its farthest vertex (octahedra, 
   const ConvexPolyhedron cube = ConvexPolyhedron::from_points(corners);
   const Contact edge = collide_cylinder(cube, Pose{Vec3(2.0 - half + 0.01, 0.0, 0.3)}, c);
   REQUIRE(edge.status == ContactStatus::overlap);
-  CHECK(edge.point.z() == Approx(0.3).margin(1e-12));
+  CHECK(edge.point.z() == Approx(0.3).margin(1e-12).epsilon(0));
   CHECK(std::abs(edge.point.y()) < 1e-12);
 }
 
