@@ -28,6 +28,32 @@ foreach(source IN LISTS grainpack_examples)
   endif()
 endforeach()
 
+# pack_cement --wc: bad values and a clash with --target are refused before anything is made; a
+# small paste at w/c 0.35 compacts to its cement volume fraction, 0.4756 (the w/c the compacted
+# box holds is computed back from its packing fraction).
+if(GRAINPACK_BUILD_TESTS)
+  set(wc_checks "--wc 0|2|--wc 0: allowed (0, 100|refuses --wc 0"
+                "--wc 0.35 --target 0.5|2|--wc and --target: allowed one of them|refuses --wc with --target"
+                "--wc 0.35 --count 80 --threads 1 --frames 0|0|0.350 -> 0.4756 && reached target && holds water for w/c 0.350|packs 80 grains at w/c 0.35 to 0.4756")
+  foreach(check IN LISTS wc_checks)
+    string(REPLACE "|" ";" fields "${check}")
+    list(GET fields 0 arguments)
+    list(GET fields 1 expect_exit)
+    list(GET fields 2 expect_text)
+    list(GET fields 3 title)
+    string(MAKE_C_IDENTIFIER "${title}" scratch)
+    set(keep OFF)
+    if(expect_exit EQUAL 0)
+      set(keep ON)
+    endif()
+    add_test(NAME "examples: pack_cement ${title}"
+             COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:pack_cement> "-DARGS=${arguments}"
+                     -DEXPECT_EXIT=${expect_exit} "-DEXPECT_TEXT=${expect_text}" -DKEEP_OUTPUT=${keep}
+                     -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_check/pack_cement_${scratch}
+                     -P ${PROJECT_SOURCE_DIR}/tests/example_cli.cmake)
+  endforeach()
+endif()
+
 # `cmake --build build --target figures` reruns the paper's tables and figures into
 # build/figures (CSV from the examples, PNG from the gnuplot scripts in examples/plot).
 find_program(GNUPLOT_EXECUTABLE gnuplot)

@@ -3,7 +3,9 @@
 // (cement_octahedron_set, calibrated to the reference cement's a' = 5.8), longest axis 10-50 um,
 // inserted at random into a walled box (the loose structure), then compacted concurrently: all
 // grains move under DEM (frictionless, Hertz) while the box shrinks, to a target packing
-// fraction (default 0.55) or, with --target 0, to jamming. Reports the loose and compacted
+// fraction (default 0.55), to the cement volume fraction of a paste at --wc (w/c by mass, cement
+// 3.15 and water 1.0 g/cm^3: w/c 0.35, Figure 7(b)'s paste, is 0.4756) or, with --target 0, to
+// jamming. Reports the loose and compacted
 // packing fractions (whole box and bulk away from the walls), the S-V fit of the packed grains
 // against the reference cement, a plane section (section.svg, as Figure 7(a)) with its area
 // fraction beside the volume fraction, the wall profile and the coordination. Writes into
@@ -11,21 +13,25 @@
 // ParaView), section.svg, section.dat, sv.csv, profile.csv, history.csv, summary.txt,
 // summary.csv and plot_values.gp; examples/plot/pack_cement.gp draws pack_cement.png from them
 // (the pack_cement_run target does both).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "packing_example.hpp"
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
+#include "grainpack/grading/paste.hpp"
 #include "grainpack/grading/size_distribution.hpp"
 #include "grainpack/packing/shape_set.hpp"
 
 int main(int argc, char** argv) {
   return examples::run_main("pack_cement", [&] {
     using namespace grainpack;
+    using examples::format;
     examples::RunOptions run;
     run.seed = 133;
     run.out = "pack_cement";
@@ -35,10 +41,25 @@ int main(int argc, char** argv) {
                                "walled box and compacted concurrently (He et al. 2015, Figures 6b and 7a)");
     examples::add_run_options(line, run, 10000);
     examples::add_compaction_options(line, settings);
-    if (!examples::parse_run_options(line, argc, argv, run)) return 0;
+    PasteMix paste;
+    line.option("--wc", paste.water_cement_ratio,
+                "water/cement mass ratio of the paste, (0, 100]: compacts to its cement volume fraction "
+                "(cement 3.15, water 1.0 g/cm^3) instead of --target");
+    bool by_paste = false;
+    const auto paste_target = [&] {
+      by_paste = line.given("--wc");
+      if (!by_paste) return;
+      if (line.given("--target")) throw std::invalid_argument("--wc and --target: allowed one of them, not both");
+      if (!(paste.water_cement_ratio > 0.0 && paste.water_cement_ratio <= max_water_cement_ratio)) {
+        throw std::invalid_argument(format("--wc %g: allowed (0, %g]", paste.water_cement_ratio, max_water_cement_ratio));
+      }
+      settings.target = cement_volume_fraction(paste);
+      // The loose structure must start below the target (a thin paste is looser than 0.3).
+      if (!line.given("--loose")) settings.loose = std::min(settings.loose, 0.8 * settings.target);
+    };
+    if (!examples::parse_run_options(line, argc, argv, run, paste_target)) return 0;
     examples::settle_compaction_options(line, settings);
     const auto wall_start = std::chrono::steady_clock::now();
-    using examples::format;
     constexpr double um = 1e-6;
 
     // Longest axis uniform BY NUMBER in 10-50 um, as Figure 6(a) draws it: then the volume
@@ -88,6 +109,11 @@ int main(int argc, char** argv) {
                 "reference cement 5.8, CV < 5% (Garboczi & Bullard)");
     summary.add("S-V fit S = a V^b (um)", format("a %.3f, b %.4f, R^2 %.4f", power.a, power.b, power.r_squared),
                 "NIST cement 133: 8.0, 0.64, 0.98");
+    if (by_paste) {
+      summary.add("paste: w/c -> cement volume fraction",
+                  format("%.3f -> %.4f", paste.water_cement_ratio, settings.target),
+                  format("compacted box holds water for w/c %.3f", water_cement_ratio(r.packing_fraction, paste)));
+    }
     examples::add_compaction_rows(summary, packed, dense, compaction, "m", 1.0,
                                   "octahedra, frictional: loose 0.52, dense 0.64 (Baker & Kudrolli 2010)");
     summary.add("wall time", format("%.1f s", wall));

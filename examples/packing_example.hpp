@@ -109,12 +109,19 @@ inline void settle_compaction_options(const CommandLine& line, CompactionSetting
 }
 
 /// Parses the command line (false after --help), applies --large unless --count was given,
-/// and creates --out.
-inline bool parse_run_options(CommandLine& line, int argc, char** argv, RunOptions& run) {
+/// runs `check` (the example's own checks of its options; it throws on bad input, so nothing
+/// is created), and creates --out.
+template <class Check>
+bool parse_run_options(CommandLine& line, int argc, char** argv, RunOptions& run, Check&& check) {
   if (!line.parse(argc, argv)) return false;
   if (run.large && !line.given("--count")) run.count = run.large_count;
+  check();
   std::filesystem::create_directories(run.out);
   return true;
+}
+
+inline bool parse_run_options(CommandLine& line, int argc, char** argv, RunOptions& run) {
+  return parse_run_options(line, argc, argv, run, [] {});
 }
 
 /// Runs `body` and turns an exception into a message on stderr and exit code 2 for bad input
