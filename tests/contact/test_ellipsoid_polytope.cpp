@@ -149,6 +149,20 @@ struct Case {
   ConvexPolyhedron polytope;
 };
 
+/// Places P at pe.position + t u with the depth `target` by bisection on t in [0, reach] (on
+/// the path under test; the checks compare with the reference).
+void place_at_depth(const Ellipsoid& e, const Pose& pe, const ConvexPolyhedron& p, Pose& pp, const Vec3& u,
+                    double target, double reach) {
+  double lo = 0.0, hi = reach;
+  for (int k = 0; k < 80; ++k) {
+    const double middle = 0.5 * (lo + hi);
+    pp.position = pe.position + middle * u;
+    const Contact probe = collide(e, pe, p, pp);
+    (probe.status == ContactStatus::overlap && probe.depth > target ? lo : hi) = middle;
+  }
+  pp.position = pe.position + lo * u;
+}
+
 TEST_CASE("collide: ellipsoid against polytope is exact at every depth, in both orders", "[contact]") {
   // Reference: reference_depth above (long double). Tolerance 1e-9 of the pair size r_E + r_P,
   // the accuracy the exact path promises (measured worst: 5e-16); both argument orders give the
@@ -180,17 +194,7 @@ TEST_CASE("collide: ellipsoid against polytope is exact at every depth, in both 
           pe.orientation = random_orientation(rng);
           pp.orientation = random_orientation(rng);
           const Vec3 u = random_unit_vector(rng);
-          // Offset along u with the wanted depth (bisection on the path under test; the check is
-          // against the reference).
-          const double target = relative_depth * smaller;
-          double lo = 0.0, hi = reach;
-          for (int k = 0; k < 80; ++k) {
-            const double middle = 0.5 * (lo + hi);
-            pp.position = pe.position + middle * u;
-            const Contact probe = collide(c.ellipsoid, pe, c.polytope, pp);
-            (probe.status == ContactStatus::overlap && probe.depth > target ? lo : hi) = middle;
-          }
-          pp.position = pe.position + lo * u;
+          place_at_depth(c.ellipsoid, pe, c.polytope, pp, u, relative_depth * smaller, reach);
           const Contact contact = collide(c.ellipsoid, pe, c.polytope, pp);
           const Contact swapped = collide(c.polytope, pp, c.ellipsoid, pe);
           const double reference = static_cast<double>(reference_depth(c.ellipsoid, pe, c.polytope, pp));
@@ -272,15 +276,7 @@ TEST_CASE("collide: ellipsoid against a polytope beyond the separating-axis limi
       pe.orientation = random_orientation(rng);
       pg.orientation = random_orientation(rng);
       const Vec3 u = random_unit_vector(rng);
-      const double target = relative_depth * smaller;
-      double lo = 0.0, hi = reach;
-      for (int k = 0; k < 80; ++k) {
-        const double middle = 0.5 * (lo + hi);
-        pg.position = middle * u;
-        const Contact probe = collide(e, pe, grain, pg);
-        (probe.status == ContactStatus::overlap && probe.depth > target ? lo : hi) = middle;
-      }
-      pg.position = lo * u;
+      place_at_depth(e, pe, grain, pg, u, relative_depth * smaller, reach);
       const Contact contact = collide(e, pe, grain, pg);
       const Contact swapped = collide(grain, pg, e, pe);
       const double reference = static_cast<double>(reference_depth(e, pe, grain, pg));
