@@ -11,12 +11,16 @@
 // fraction beside the volume fraction, the wall profile and the coordination. Writes into
 // --out: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (the run as a time series for
 // ParaView), section.svg, section.dat, sv.csv, profile.csv, history.csv, summary.txt,
-// summary.csv and plot_values.gp; examples/plot/pack_cement.gp draws pack_cement.png from them
+// summary.csv, plot_values.gp and the compacted paste as a voxel image (--voxel um, 0: none):
+// paste.vti for ParaView, paste.img and paste.pimg in VCCTL's format (grains as C3S), with the
+// porosity and percolation of its pore space in the summary; examples/plot/pack_cement.gp draws pack_cement.png from them
 // (the pack_cement_run target does both).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +29,7 @@
 #include "grainpack/analysis/regression.hpp"
 #include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/grading/paste.hpp"
+#include "grainpack/io/voxel_files.hpp"
 #include "grainpack/grading/size_distribution.hpp"
 #include "grainpack/packing/shape_set.hpp"
 
@@ -42,11 +47,16 @@ int main(int argc, char** argv) {
     examples::add_run_options(line, run, 10000);
     examples::add_compaction_options(line, settings);
     PasteMix paste;
+    double voxel_um = 2.0;
+    line.option("--voxel", voxel_um, "voxel edge of the paste's voxel image in um, [0.25, 1000] or 0 for none (VCCTL uses 1)");
     line.option("--wc", paste.water_cement_ratio,
                 "water/cement mass ratio of the paste, (0, 100]: compacts to its cement volume fraction "
                 "(cement 3.15, water 1.0 g/cm^3) instead of --target");
     bool by_paste = false;
-    const auto paste_target = [&] {
+    const auto check_options = [&] {
+      if (!(voxel_um == 0.0 || (voxel_um >= 0.25 && voxel_um <= 1e3))) {
+        throw std::invalid_argument(format("--voxel %g: allowed 0 (no image) or [0.25, 1000] um", voxel_um));
+      }
       by_paste = line.given("--wc");
       if (!by_paste) return;
       if (line.given("--target")) throw std::invalid_argument("--wc and --target: allowed one of them, not both");
@@ -57,7 +67,7 @@ int main(int argc, char** argv) {
       // The loose structure must start below the target (a thin paste is looser than 0.3).
       if (!line.given("--loose")) settings.loose = std::min(settings.loose, 0.8 * settings.target);
     };
-    if (!examples::parse_run_options(line, argc, argv, run, paste_target)) return 0;
+    if (!examples::parse_run_options(line, argc, argv, run, check_options)) return 0;
     examples::settle_compaction_options(line, settings);
     const auto wall_start = std::chrono::steady_clock::now();
     constexpr double um = 1e-6;
@@ -101,6 +111,20 @@ int main(int argc, char** argv) {
     svg.particle_stroke = "#202020";
     const examples::DenseAnalysis dense = examples::analyse_dense(world, r.container, 50 * um, 2.5 * um, run, "m", 1.0, svg);
     history.write(run.out);
+
+    // The paste as a hydration model starts from it: a voxel image of the box (edge adjusted to
+    // a whole number of voxels), grains as C3S, and the connectivity of the water-filled pores.
+    std::optional<PhaseConnectivity> pores;
+    PhaseImage image;
+    if (voxel_um > 0.0) {
+      const double edge = r.container.extent().x();
+      const double voxel = edge / std::max(1.0, std::round(edge / (voxel_um * um)));
+      image = voxelize(world, Eigen::AlignedBox3d(r.container.lower, r.container.upper), voxel);
+      write_vti(run.out / "paste.vti", image);
+      write_vcctl_phase_image(run.out / "paste.img", image, [](std::size_t) { return vcctl_phase::c3s; });
+      write_vcctl_particle_image(run.out / "paste.pimg", image);
+      pores = phase_connectivity(image, Phase::pore);
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
     examples::Summary summary(format("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu",
@@ -116,6 +140,19 @@ int main(int argc, char** argv) {
     }
     examples::add_compaction_rows(summary, packed, dense, compaction, "m", 1.0,
                                   "octahedra, frictional: loose 0.52, dense 0.64 (Baker & Kudrolli 2010)");
+    if (pores) {
+      const VoxelGrid& g = image.grid;
+      summary.add("voxel image (paste.vti, .img, .pimg)",
+                  format("%zu x %zu x %zu voxels of %.2f um, solid %.4f", g.count[0], g.count[1], g.count[2],
+                         g.voxel_size / um, image.solid_fraction()),
+                  format("box packing fraction %.4f", r.packing_fraction));
+      const auto yes = [](bool b) { return b ? "yes" : "no"; };
+      summary.add("pore space (voxels): porosity, spans x / y / z",
+                  format("%.4f, %s / %s / %s, %zu clusters, largest %.1f%%", pores->phase_fraction, yes(pores->spans[0]),
+                         yes(pores->spans[1]), yes(pores->spans[2]), pores->clusters,
+                         100.0 * pores->largest_cluster_fraction),
+                  "cement paste pores depercolate near porosity 0.18 (Bentz & Garboczi 1991)");
+    }
     summary.add("wall time", format("%.1f s", wall));
     summary.write(run.out);
     {  // the numbers examples/plot/pack_cement.gp puts in its titles
@@ -127,8 +164,8 @@ int main(int argc, char** argv) {
                    dense.section.particles_cut, fit.a_prime, dense.bulk_fraction);
     }
     std::printf("\nwrote %s: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (%zu frames), section.svg,\n"
-                "  section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp\n",
-                run.out.c_str(), packed.frames);
+                "  section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp%s\n",
+                run.out.c_str(), packed.frames, pores ? ",\n  paste.vti, paste.img, paste.pimg" : "");
     return 0;
   });
 }

@@ -15,6 +15,7 @@
 #include "grainpack/io/vtk.hpp"
 #include "grainpack/shapes/mesh.hpp"
 #include "io/io_test_support.hpp"
+#include "io/vtk_arrays.hpp"
 #include "io/xml_reader.hpp"
 
 using grainpack::Vec3;
@@ -31,38 +32,8 @@ struct VtpContent {
   std::string text;
 };
 
-template <class T>
-std::vector<T> decode(const test_xml::Element& array, const std::string& appended, const std::string& type) {
-  REQUIRE(array.attribute("type") == type);
-  if (array.attribute("format") == "ascii") {
-    if constexpr (sizeof(T) == 4 && !std::is_floating_point_v<T>) {
-      std::vector<long long> wide = io_test::numbers<long long>(array.text);
-      return std::vector<T>(wide.begin(), wide.end());
-    } else {
-      return io_test::numbers<T>(array.text);
-    }
-  }
-  REQUIRE(array.attribute("format") == "appended");
-  const std::size_t start = appended.find('_');
-  REQUIRE(start != std::string::npos);
-  const std::size_t at = start + 1 + std::stoull(array.attribute("offset"));
-  std::uint64_t bytes = 0;
-  REQUIRE(at + 8 <= appended.size());
-  std::memcpy(&bytes, appended.data() + at, 8);
-  REQUIRE(bytes % sizeof(T) == 0);
-  REQUIRE(at + 8 + bytes <= appended.size());
-  std::vector<T> out(bytes / sizeof(T));
-  std::memcpy(out.data(), appended.data() + at + 8, bytes);
-  return out;
-}
-
-const test_xml::Element& named(const test_xml::Element& parent, const std::string& name) {
-  for (const test_xml::Element* a : parent.all("DataArray")) {
-    if (a->attributes.count("Name") && a->attribute("Name") == name) return *a;
-  }
-  FAIL("no DataArray " << name);
-  throw std::logic_error("unreachable");
-}
+using io_test::decode;
+using io_test::named;
 
 VtpContent read_vtp(const std::filesystem::path& path) {
   const std::string text = io_test::slurp(path);
