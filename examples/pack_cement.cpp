@@ -13,7 +13,8 @@
 // ParaView), section.svg, section.dat, sv.csv, profile.csv, history.csv, summary.txt,
 // summary.csv, plot_values.gp and the compacted paste as a voxel image (--voxel um, 0: none):
 // paste.vti for ParaView, paste.img and paste.pimg in VCCTL's format (grains as C3S), with the
-// porosity and percolation of its pore space in the summary; examples/plot/pack_cement.gp draws pack_cement.png from them
+// porosity and percolation of its pore space, and the growth of the grains that closes it, in
+// the summary; examples/plot/pack_cement.gp draws pack_cement.png from them
 // (the pack_cement_run target does both).
 #include <algorithm>
 #include <chrono>
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
     // The paste as a hydration model starts from it: a voxel image of the box (edge adjusted to
     // a whole number of voxels), grains as C3S, and the connectivity of the water-filled pores.
     std::optional<PhaseConnectivity> pores;
+    PoreDepercolation closing;
     PhaseImage image;
     if (voxel_um > 0.0) {
       const double edge = r.container.extent().x();
@@ -124,6 +126,7 @@ int main(int argc, char** argv) {
       write_vcctl_phase_image(run.out / "paste.img", image, [](std::size_t) { return vcctl_phase::c3s; });
       write_vcctl_particle_image(run.out / "paste.pimg", image);
       pores = phase_connectivity(image, Phase::pore);
+      closing = pore_depercolation(image, 0);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -150,8 +153,12 @@ int main(int argc, char** argv) {
       summary.add("pore space (voxels): porosity, spans x / y / z",
                   format("%.4f, %s / %s / %s, %zu clusters, largest %.1f%%", pores->phase_fraction, yes(pores->spans[0]),
                          yes(pores->spans[1]), yes(pores->spans[2]), pores->clusters,
-                         100.0 * pores->largest_cluster_fraction),
-                  "cement paste pores depercolate near porosity 0.18 (Bentz & Garboczi 1991)");
+                         100.0 * pores->largest_cluster_fraction));
+      if (closing.spans) {
+        summary.add("pores close along x when the grains grow by",
+                    format("%.2f um, at porosity %.4f", closing.dilation / um, closing.porosity),
+                    "growth is not hydration: hydrating paste near 0.18 (Bentz & Garboczi 1991)");
+      }
     }
     summary.add("wall time", format("%.1f s", wall));
     summary.write(run.out);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 #include <vector>
@@ -307,4 +308,64 @@ TEST_CASE("phase_spans: overlapping random spheres percolate at the solid fracti
   }
   INFO("mean solid fraction at percolation " << mean);
   CHECK(mean == Approx(0.2895).margin(0.03).epsilon(0));
+}
+
+TEST_CASE("squared_distance_to: exact against brute force, periodic or not", "[structure][voxel]") {
+  grainpack::Rng rng(77);
+  for (const auto& count : {std::array<std::size_t, 3>{9, 7, 5}, std::array<std::size_t, 3>{1, 12, 6},
+                            std::array<std::size_t, 3>{13, 2, 11}}) {
+    for (int periodic = 0; periodic < 8; ++periodic) {
+      for (const double p : {0.02, 0.3}) {
+        grainpack::PhaseImage image;
+        image.grid.voxel_size = 1.0;
+        image.grid.count = count;
+        image.grid.periodic = {(periodic & 1) != 0, (periodic & 2) != 0, (periodic & 4) != 0};
+        image.label.resize(image.grid.size());
+        for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < p ? 1u : 0u;
+        const auto d = grainpack::squared_distance_to(image, Phase::solid);
+        const auto& g = image.grid;
+        for (std::size_t v = 0; v < g.size(); ++v) {
+          std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
+          const std::array<std::size_t, 3> a{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+          for (std::size_t w = 0; w < g.size(); ++w) {
+            if (image.label[w] == 0) continue;
+            const std::array<std::size_t, 3> b{w % g.count[0], (w / g.count[0]) % g.count[1], w / (g.count[0] * g.count[1])};
+            std::uint32_t sum = 0;
+            for (std::size_t axis = 0; axis < 3; ++axis) {
+              auto gap = static_cast<long>(a[axis]) - static_cast<long>(b[axis]);
+              gap = gap < 0 ? -gap : gap;
+              if (g.periodic[axis]) gap = std::min(gap, static_cast<long>(g.count[axis]) - gap);
+              sum += static_cast<std::uint32_t>(gap * gap);
+            }
+            best = std::min(best, sum);
+          }
+          INFO("grid " << count[0] << " x " << count[1] << " x " << count[2] << ", periodic mask " << periodic
+                       << ", occupation " << p << ", voxel " << v);
+          REQUIRE(d[v] == best);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("pore_depercolation: a square pore channel closes when the solids grow by its half-width", "[structure][voxel]") {
+  // Solid everywhere but a channel of 5 x 5 voxels along x: its centre line lies 3 voxel edges
+  // from the nearest solid voxel centre, so the pores span x for growths below 3 h and close at
+  // 3 h, the last open pores being the centre line (one voxel per slice). Along y they never span.
+  grainpack::PhaseImage image;
+  const double h = 0.5;
+  image.grid.voxel_size = h;
+  image.grid.count = {12, 11, 9};
+  image.label.assign(image.grid.size(), 7);
+  for (std::size_t k = 2; k < 7; ++k)
+    for (std::size_t j = 3; j < 8; ++j)
+      for (std::size_t i = 0; i < 12; ++i) image.label[image.grid.index(i, j, k)] = 0;
+  const auto x = grainpack::pore_depercolation(image, 0);
+  CHECK(x.spans);
+  CHECK(x.dilation == 3 * h);
+  CHECK(x.porosity == Approx(12.0 / (12 * 11 * 9)).margin(1e-15).epsilon(0));
+  const auto y = grainpack::pore_depercolation(image, 1);
+  CHECK_FALSE(y.spans);
+  CHECK(y.dilation == 0.0);
+  CHECK_THROWS_WITH(grainpack::pore_depercolation(image, 3), Catch::Contains("axis"));
 }

@@ -379,4 +379,135 @@ inline PhaseConnectivity phase_connectivity(const PhaseImage& image, Phase phase
   return out;
 }
 
+namespace detail {
+
+/// The squared distance transform along one line of `n` values f (0 on the set, "far" off it),
+/// in place, by the lower envelope of parabolas (Felzenszwalb & Huttenlocher 2012). `stride`
+/// steps through the line; a periodic line is transformed as three copies end to end and the
+/// middle kept (a periodic nearest point is at most n / 2 away).
+inline void distance_transform_line(std::uint32_t* f, std::size_t n, std::size_t stride, bool periodic,
+                                    std::vector<double>& value, std::vector<std::size_t>& vertex,
+                                    std::vector<double>& boundary, std::vector<double>& out) {
+  const std::size_t copies = periodic && n > 1 ? 3 : 1;
+  const std::size_t m = copies * n;
+  value.resize(m), vertex.resize(m), boundary.resize(m + 1), out.resize(m);
+  for (std::size_t q = 0; q < m; ++q) value[q] = static_cast<double>(f[(q % n) * stride]);
+  constexpr double far = std::numeric_limits<double>::infinity();
+  std::size_t k = 0;
+  bool any = false;
+  for (std::size_t q = 0; q < m; ++q) {
+    if (!(value[q] < far)) continue;
+    const auto x = static_cast<double>(q);
+    if (!any) {
+      vertex[0] = q, boundary[0] = -far, boundary[1] = far, any = true;
+      continue;
+    }
+    while (true) {
+      const auto v = static_cast<double>(vertex[k]);
+      const double meet = ((value[q] + x * x) - (value[vertex[k]] + v * v)) / (2.0 * (x - v));
+      if (meet <= boundary[k]) {
+        if (k == 0) {
+          vertex[0] = q, boundary[0] = -far, boundary[1] = far;
+          break;
+        }
+        --k;
+        continue;
+      }
+      ++k;
+      vertex[k] = q, boundary[k] = meet, boundary[k + 1] = far;
+      break;
+    }
+  }
+  if (!any) return;  // nothing of the set on this line: it stays "far"
+  k = 0;
+  for (std::size_t q = 0; q < m; ++q) {
+    while (boundary[k + 1] < static_cast<double>(q)) ++k;
+    const double d = static_cast<double>(q) - static_cast<double>(vertex[k]);
+    out[q] = d * d + value[vertex[k]];
+  }
+  const std::size_t first = copies == 3 ? n : 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const double d = out[first + q];
+    f[q * stride] = d < 4294967295.0 ? static_cast<std::uint32_t>(d) : std::numeric_limits<std::uint32_t>::max();
+  }
+}
+
+}  // namespace detail
+
+/// The exact squared Euclidean distance, in voxel edges squared, from each voxel's centre to the
+/// nearest centre of a voxel of `phase` (0 on the phase), periodic along the grid's periodic
+/// axes; std::numeric_limits<std::uint32_t>::max() where the image holds none of the phase.
+/// Separable: one pass along each axis, linear in the voxels. Throws std::invalid_argument unless
+/// the labels match the grid and the squares fit 32 bits (3 (n - 1)^2 < 2^32).
+inline std::vector<std::uint32_t> squared_distance_to(const PhaseImage& image, Phase phase) {
+  constexpr const char* where = "squared_distance_to";
+  const std::vector<char> in_phase = detail::phase_mask(image, phase, where);
+  const VoxelGrid& g = image.grid;
+  const double largest = static_cast<double>(std::max({g.count[0], g.count[1], g.count[2]}));
+  if (!(3.0 * largest * largest < 4294967295.0)) {
+    detail::throw_invalid(where, "voxels along an axis", largest, "below 37838 (squared distances in 32 bits)");
+  }
+  constexpr std::uint32_t far = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> d(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v) d[v] = in_phase[v] ? 0u : far;
+  std::vector<double> value, boundary, out;
+  std::vector<std::size_t> vertex;
+  const std::size_t nx = g.count[0], ny = g.count[1], nz = g.count[2];
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < ny; ++j)
+      detail::distance_transform_line(&d[g.index(0, j, k)], nx, 1, g.periodic[0], value, vertex, boundary, out);
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t i = 0; i < nx; ++i)
+      detail::distance_transform_line(&d[g.index(i, 0, k)], ny, nx, g.periodic[1], value, vertex, boundary, out);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      detail::distance_transform_line(&d[g.index(i, j, 0)], nz, nx * ny, g.periodic[2], value, vertex, boundary, out);
+  return d;
+}
+
+/// When growing solids close the pores (a stand-in for hydration products filling the
+/// capillary pores): every pore voxel within `dilation` of a solid voxel's centre turns solid.
+struct PoreDepercolation {
+  bool spans = false;      ///< the pore space spans the axis before any growth
+  double dilation = 0.0;   ///< the growth (length unit of the grid) at which it stops spanning
+  double porosity = 0.0;   ///< the porosity just before: the critical (depercolation) porosity
+};
+
+/// The depercolation of the pore space of `image` along `axis` (0, 1, 2) as the solids grow:
+/// the pores span for growths below `dilation` and not from it on (the bottleneck of the widest
+/// spanning pore path, exact on the voxel grid). One distance transform and a bisection over its
+/// values with one labelling each. Throws std::invalid_argument for an axis outside 0-2.
+inline PoreDepercolation pore_depercolation(const PhaseImage& image, int axis) {
+  constexpr const char* where = "pore_depercolation";
+  if (!(axis >= 0 && axis <= 2)) detail::throw_invalid(where, "axis", axis, "0, 1 or 2");
+  const std::vector<std::uint32_t> d = squared_distance_to(image, Phase::solid);
+  std::vector<std::uint32_t> levels;
+  for (const std::uint32_t v : d) {
+    if (v > 0) levels.push_back(v);
+  }
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  std::vector<char> open(d.size());
+  std::vector<std::uint32_t> cluster;
+  const auto spans_from = [&](std::uint32_t level) {  // the pores at squared distance >= level
+    for (std::size_t v = 0; v < d.size(); ++v) open[v] = d[v] >= level;
+    return detail::spanning_voxels(image.grid, open, static_cast<std::size_t>(axis), cluster) > 0;
+  };
+  PoreDepercolation out;
+  if (levels.empty() || !spans_from(levels.front())) return out;
+  out.spans = true;
+  // Largest level whose pores still span: levels[lo] spans, levels[hi] does not (or is past the end).
+  std::size_t lo = 0, hi = levels.size();
+  while (hi - lo > 1) {
+    const std::size_t middle = lo + (hi - lo) / 2;
+    (spans_from(levels[middle]) ? lo : hi) = middle;
+  }
+  const std::uint32_t critical = levels[lo];
+  out.dilation = std::sqrt(static_cast<double>(critical)) * image.grid.voxel_size;
+  std::size_t remaining = 0;
+  for (const std::uint32_t v : d) remaining += v >= critical;
+  out.porosity = static_cast<double>(remaining) / static_cast<double>(d.size());
+  return out;
+}
+
 }  // namespace grainpack
