@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     write(csv / "mixed_crlf", crlf);
   }
 
-  // Meshes: mode byte even = OBJ, odd = STL.
+  // Meshes: mode byte odd = STL, 2 mod 4 = point cloud, else OBJ.
   const fs::path mesh = root / "mesh_files";
   fs::create_directories(mesh);
   const fs::path scratch = fs::temp_directory_path() / "grainpack_write_seeds";
@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
   write(mesh / "quads_slashes_negative_obj",
         std::string(1, '\0') + "# hand-written\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
                                "vt 0 0\nvn 0 0 1\ng base\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf -5 -4 -1\nf 2//1 3//1 5//1\n");
+  write_family(mesh, "scan_points", std::string(1, '\2'),
+               "x,y,z,nx,ny,nz\n# scanner export\n0.1,0.2,-0.3,0,0,1\n1e-3\t2.5e-3\t7 255 255 255\n"
+               "-4;5;6.25\n  \n0.5 0.5 0.5 # last\n");
   fs::remove_all(scratch);
   std::printf("wrote seeds under %s\n", root.string().c_str());
   return 0;

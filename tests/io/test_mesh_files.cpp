@@ -8,7 +8,11 @@
 
 #include <catch2/catch.hpp>
 
+#include "grainpack/analysis/shape_indices.hpp"
 #include "grainpack/io/mesh_files.hpp"
+#include "grainpack/random.hpp"
+#include "grainpack/shapes/convex_polyhedron.hpp"
+#include "grainpack/shapes/ellipsoid.hpp"
 #include "grainpack/shapes/mesh.hpp"
 #include "io/io_test_support.hpp"
 
@@ -122,4 +126,51 @@ TEST_CASE("Mesh files: readers reject malformed files, naming the path and line"
   broken.vertices = {Vec3::Zero()};
   broken.triangles = {{0, 1, 2}};
   CHECK_THROWS_AS(grainpack::write_obj(dir / "broken.obj", broken), std::invalid_argument);
+}
+
+TEST_CASE("Point clouds: a scanned gravel grain becomes a convex particle with its S, V and a'", "[io][mesh]") {
+  // A scan of a 20 x 14 x 8 mm ellipsoid: 2000 points on its surface with 0.1% radial noise,
+  // exported as CSV with normals and a header line, as scanners do. Its convex hull is inscribed,
+  // so it falls short in V and S by about the facets' sagitta: measured -0.57% in V, -0.28% in S,
+  // +0.10% in a' = S / V^(2/3); asserted within 1%, 0.5% and 0.3% (the error falls as 1 / points).
+  const grainpack::Ellipsoid gravel(10e-3, 7e-3, 4e-3);
+  grainpack::Rng rng(5);
+  const io_test::ScratchDirectory dir("point_cloud");
+  {
+    std::ofstream out(dir / "scan.csv");
+    out << "x,y,z,nx,ny,nz\n";
+    out.precision(17);
+    for (int i = 0; i < 2000; ++i) {
+      const Vec3 u = grainpack::random_unit_vector(rng);
+      const Vec3 p = gravel.semi_axes().cwiseProduct(u) * (1.0 + 1e-3 * (2.0 * grainpack::uniform01(rng) - 1.0));
+      out << p.x() + 0.1 << ',' << p.y() + 0.2 << ',' << p.z() - 0.3 << ',' << u.x() << ',' << u.y() << ',' << u.z() << '\n';
+    }
+  }
+  const std::vector<Vec3> points = grainpack::read_point_cloud(dir / "scan.csv");
+  REQUIRE(points.size() == 2000);
+  const grainpack::ConvexPolyhedron grain = grainpack::ConvexPolyhedron::from_points(points);
+  CHECK(grain.volume() / gravel.volume() - 1.0 == Approx(0.0).margin(0.01));
+  CHECK(grain.volume() < gravel.volume() * (1.0 + 1e-3));
+  CHECK(grain.surface_area() / gravel.surface_area() - 1.0 == Approx(0.0).margin(0.005));
+  CHECK(grainpack::a_prime(grain) / grainpack::a_prime(gravel) - 1.0 == Approx(0.0).margin(0.003));
+  // The hull's centroid is the scan's centre: the particle sits at its own centroid.
+  CHECK((grain.centroid_offset() - Vec3(0.1, 0.2, -0.3)).norm() < 1e-5);
+
+  // Separators, comments and bad lines.
+  {
+    std::ofstream out(dir / "mixed.xyz");
+    out << "# scanner export\n1 2 3\n4\t5\t6 255 255 255\n7;8;9\n\n  # end\n";
+  }
+  CHECK(grainpack::read_point_cloud(dir / "mixed.xyz") == std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3(7, 8, 9)});
+  {
+    std::ofstream out(dir / "bad.xyz");
+    out << "1 2 3\n4 5\n";
+  }
+  CHECK_THROWS_WITH(grainpack::read_point_cloud(dir / "bad.xyz"), Catch::Contains("bad.xyz") && Catch::Contains("line 2"));
+  {
+    std::ofstream out(dir / "nan.xyz");
+    out << "1 2 nan\n";
+  }
+  CHECK_THROWS_WITH(grainpack::read_point_cloud(dir / "nan.xyz"), Catch::Contains("line 1"));
+  CHECK_THROWS_WITH(grainpack::read_point_cloud(dir / "missing.xyz"), Catch::Contains("missing.xyz"));
 }

@@ -11,6 +11,9 @@
 // coordinates. Binary STL stores float32 coordinates (relative rounding 6e-8); ASCII STL and
 // OBJ are written with the shortest text that reads back as the same double. Lengths are the
 // structure's, SI metres for a World (stated in the OBJ comment and the binary STL header).
+// A scanned grain arrives as a surface (OBJ, STL) or as a point cloud (read_point_cloud: x y z
+// per line, as scanners export XYZ or CSV); ConvexPolyhedron::from_points of either's points is
+// the grain as a convex particle.
 
 #include <algorithm>
 #include <array>
@@ -443,6 +446,60 @@ inline TriangleMesh parse_stl(std::string_view content, const std::filesystem::p
 
 inline TriangleMesh read_stl(const std::filesystem::path& path) {
   return detail::parse_stl(detail::read_file("read_stl", path, true), path);
+}
+
+namespace detail {
+
+/// read_point_cloud on the text of a file; `path` names it in errors.
+inline std::vector<Vec3> parse_point_cloud(std::string_view content, const std::filesystem::path& path) {
+  constexpr std::string_view where = "read_point_cloud";
+  std::vector<Vec3> points;
+  std::size_t begin = 0, line_number = 0;
+  while (begin < content.size()) {
+    std::size_t end = content.find('\n', begin);
+    if (end == std::string::npos) end = content.size();
+    std::string_view line(content.data() + begin, end - begin);
+    begin = end + 1;
+    ++line_number;
+    // Fields split at spaces, tabs, commas and semicolons; '#' starts a comment.
+    std::vector<std::string_view> fields;
+    std::size_t k = 0;
+    while (k < line.size() && line[k] != '#') {
+      const auto separator = [&](char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; };
+      while (k < line.size() && separator(line[k])) ++k;
+      const std::size_t start = k;
+      while (k < line.size() && line[k] != '#' && !separator(line[k])) ++k;
+      if (k > start) fields.push_back(line.substr(start, k - start));
+    }
+    if (fields.empty()) continue;
+    Vec3 p;
+    bool numeric = fields.size() >= 3;
+    for (int a = 0; a < 3 && numeric; ++a) {
+      numeric = parse_number(fields[static_cast<std::size_t>(a)], p[a]) && std::isfinite(p[a]);
+    }
+    if (!numeric) {
+      // A first line of column names (no field a number) is a header.
+      const bool names = line_number == 1 && std::none_of(fields.begin(), fields.end(), [](std::string_view f) {
+        double x = 0.0;
+        return parse_number(f, x);
+      });
+      if (names) continue;
+      throw_file_error(where, path, "line " + std::to_string(line_number) +
+                                        ": a point needs three finite coordinates (x y z, then anything)");
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+}  // namespace detail
+
+/// Reads a point cloud: one point per line as x y z (separated by spaces, tabs, commas or
+/// semicolons; further columns such as normals or colours are ignored), '#' comments, and an
+/// optional header line of column names. Throws std::runtime_error naming the path and line on
+/// a line without three finite numbers, or if it cannot be read.
+inline std::vector<Vec3> read_point_cloud(const std::filesystem::path& path) {
+  return detail::parse_point_cloud(detail::read_file("read_point_cloud", path, false), path);
 }
 
 }  // namespace grainpack
