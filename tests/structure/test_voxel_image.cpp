@@ -369,3 +369,40 @@ TEST_CASE("pore_depercolation: a square pore channel closes when the solids grow
   CHECK(y.dilation == 0.0);
   CHECK_THROWS_WITH(grainpack::pore_depercolation(image, 3), Catch::Contains("axis"));
 }
+
+TEST_CASE("porosity_by_distance and solid_fraction_along: the ITZ of a layered paste on an aggregate face", "[structure][voxel]") {
+  // An aggregate slab (particle 0) fills z < 4 of a 10 x 8 x 12 grid, periodic in x and y; above
+  // it the paste's layers alternate: z = 4 pore, z = 5 solid (particle 1), z = 6 half solid
+  // (every other x), z >= 7 pore. A voxel at z >= 4 lies z - 3 voxel edges from the aggregate.
+  grainpack::PhaseImage image;
+  const double h = 2.0;
+  image.grid.voxel_size = h;
+  image.grid.count = {10, 8, 12};
+  image.grid.periodic = {true, true, false};
+  image.label.assign(image.grid.size(), 0);
+  for (std::size_t k = 0; k < 12; ++k)
+    for (std::size_t j = 0; j < 8; ++j)
+      for (std::size_t i = 0; i < 10; ++i) {
+        std::uint32_t& l = image.label[image.grid.index(i, j, k)];
+        if (k < 4) l = 1;
+        if (k == 5 || (k == 6 && i % 2 == 0)) l = 2;
+      }
+  const auto profile = grainpack::porosity_by_distance(image, [](std::size_t particle) { return particle == 0; }, h, 10);
+  REQUIRE(profile.porosity.size() == 10);
+  CHECK(profile.voxels[0] == 0);  // no paste voxel closer than one edge
+  CHECK(profile.porosity[1] == 1.0);
+  CHECK(profile.porosity[2] == 0.0);
+  CHECK(profile.porosity[3] == 0.5);
+  for (std::size_t k = 4; k < 9; ++k) CHECK(profile.porosity[k] == 1.0);
+  CHECK(profile.voxels[9] == 0);  // beyond the grid's top
+  CHECK(profile.voxels[1] == 80);
+  CHECK(profile.distance[3] == 3.5 * h);
+  const auto along = grainpack::solid_fraction_along(image, 2);
+  CHECK(along == std::vector<double>{1, 1, 1, 1, 0, 1, 0.5, 0, 0, 0, 0, 0});
+  CHECK(grainpack::solid_fraction_along(image, 0).size() == 10);
+  CHECK_THROWS_WITH(grainpack::porosity_by_distance(image, [](std::size_t) { return false; }, h, 10),
+                    Catch::Contains("no voxel of a reference particle"));
+  CHECK_THROWS_WITH(grainpack::porosity_by_distance(image, [](std::size_t) { return true; }, 0.0, 10),
+                    Catch::Contains("bin_width"));
+  CHECK_THROWS_WITH(grainpack::solid_fraction_along(image, -1), Catch::Contains("axis"));
+}

@@ -53,11 +53,8 @@ inline constexpr int inert_aggregate = 13;
 inline void write_vti(const std::filesystem::path& path, const PhaseImage& image,
                       VtkEncoding encoding = VtkEncoding::raw_appended) {
   constexpr const char* where = "write_vti";
+  detail::require_labels(image, where);
   const VoxelGrid& g = image.grid;
-  if (g.size() == 0 || image.label.size() != g.size()) {
-    detail::throw_invalid(where, "image.label has " + std::to_string(image.label.size()) + " voxels, the grid " +
-                                     std::to_string(g.size()) + "; allowed: equal and > 0");
-  }
   std::string extent = "0 ";
   detail::append_number(extent, g.count[0]);
   extent += " 0 ";
@@ -90,11 +87,8 @@ namespace detail {
 
 inline void write_vcctl_file(const char* where, const std::filesystem::path& path, const PhaseImage& image,
                              double micrometres_per_unit, const std::function<long long(std::uint32_t)>& value_of) {
+  require_labels(image, where);
   const VoxelGrid& g = image.grid;
-  if (g.size() == 0 || image.label.size() != g.size()) {
-    throw_invalid(where, "image.label has " + std::to_string(image.label.size()) + " voxels, the grid " +
-                             std::to_string(g.size()) + "; allowed: equal and > 0");
-  }
   require_positive(where, "micrometres_per_unit", micrometres_per_unit);
   const double resolution = g.voxel_size * micrometres_per_unit;
   require_positive(where, "voxel edge in micrometres", resolution);

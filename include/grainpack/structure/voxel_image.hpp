@@ -236,13 +236,19 @@ struct PhaseConnectivity {
 
 namespace detail {
 
-/// The voxels of `phase` as flags; throws unless the image's labels match its grid.
-inline std::vector<char> phase_mask(const PhaseImage& image, Phase phase, const char* where) {
+/// Throws unless the image's labels match its grid.
+inline void require_labels(const PhaseImage& image, const char* where) {
   const std::size_t n = image.grid.size();
   if (n == 0 || image.label.size() != n) {
     throw_invalid(where, "image.label has " + std::to_string(image.label.size()) + " voxels, the grid " +
                              std::to_string(n) + "; allowed: equal and > 0");
   }
+}
+
+/// The voxels of `phase` as flags; throws unless the image's labels match its grid.
+inline std::vector<char> phase_mask(const PhaseImage& image, Phase phase, const char* where) {
+  require_labels(image, where);
+  const std::size_t n = image.grid.size();
   std::vector<char> in_phase(n);
   for (std::size_t v = 0; v < n; ++v) in_phase[v] = (image.label[v] != 0) == (phase == Phase::solid);
   return in_phase;
@@ -434,6 +440,35 @@ inline void distance_transform_line(std::uint32_t* f, std::size_t n, std::size_t
 
 }  // namespace detail
 
+namespace detail {
+
+/// The squared distance transform of the voxels flagged in `in_set` (see squared_distance_to).
+inline std::vector<std::uint32_t> squared_distance_to_set(const VoxelGrid& g, const std::vector<char>& in_set,
+                                                          const char* where) {
+  const double largest = static_cast<double>(std::max({g.count[0], g.count[1], g.count[2]}));
+  if (!(3.0 * largest * largest < 4294967295.0)) {
+    throw_invalid(where, "voxels along an axis", largest, "below 37838 (squared distances in 32 bits)");
+  }
+  constexpr std::uint32_t far = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> d(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v) d[v] = in_set[v] ? 0u : far;
+  std::vector<double> value, boundary, out;
+  std::vector<std::size_t> vertex;
+  const std::size_t nx = g.count[0], ny = g.count[1], nz = g.count[2];
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < ny; ++j)
+      distance_transform_line(&d[g.index(0, j, k)], nx, 1, g.periodic[0], value, vertex, boundary, out);
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t i = 0; i < nx; ++i)
+      distance_transform_line(&d[g.index(i, 0, k)], ny, nx, g.periodic[1], value, vertex, boundary, out);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      distance_transform_line(&d[g.index(i, j, 0)], nz, nx * ny, g.periodic[2], value, vertex, boundary, out);
+  return d;
+}
+
+}  // namespace detail
+
 /// The exact squared Euclidean distance, in voxel edges squared, from each voxel's centre to the
 /// nearest centre of a voxel of `phase` (0 on the phase), periodic along the grid's periodic
 /// axes; std::numeric_limits<std::uint32_t>::max() where the image holds none of the phase.
@@ -441,28 +476,76 @@ inline void distance_transform_line(std::uint32_t* f, std::size_t n, std::size_t
 /// the labels match the grid and the squares fit 32 bits (3 (n - 1)^2 < 2^32).
 inline std::vector<std::uint32_t> squared_distance_to(const PhaseImage& image, Phase phase) {
   constexpr const char* where = "squared_distance_to";
-  const std::vector<char> in_phase = detail::phase_mask(image, phase, where);
-  const VoxelGrid& g = image.grid;
-  const double largest = static_cast<double>(std::max({g.count[0], g.count[1], g.count[2]}));
-  if (!(3.0 * largest * largest < 4294967295.0)) {
-    detail::throw_invalid(where, "voxels along an axis", largest, "below 37838 (squared distances in 32 bits)");
+  return detail::squared_distance_to_set(image.grid, detail::phase_mask(image, phase, where), where);
+}
+
+/// Porosity against the distance from a set of particles (e.g. the aggregate grains of a
+/// mortar: the interfacial transition zone, ITZ, whose porosity falls from the aggregate surface
+/// over some 20-50 um, Scrivener, Crumbie & Laugesen 2004).
+struct DistanceProfile {
+  double bin_width = 0.0;              ///< grid length unit
+  std::vector<double> distance;        ///< bin centre
+  std::vector<double> porosity;        ///< pore voxels / voxels in the bin (0 for an empty bin)
+  std::vector<std::size_t> voxels;     ///< voxels in the bin
+};
+
+/// The porosity of the voxels outside the particles chosen by `is_reference(particle index)`
+/// (their own voxels left out), binned by the distance from their voxel centres to the nearest
+/// reference voxel's centre: bins [k w, (k + 1) w), k < `bins`. Throws std::invalid_argument
+/// for a bin width not finite and > 0, no bins, or an image without reference voxels.
+template <class Reference>
+DistanceProfile porosity_by_distance(const PhaseImage& image, Reference&& is_reference, double bin_width,
+                                     std::size_t bins) {
+  constexpr const char* where = "porosity_by_distance";
+  detail::require_positive(where, "bin_width", bin_width);
+  if (bins == 0) detail::throw_invalid(where, "bins", 0.0, ">= 1");
+  detail::require_labels(image, where);
+  std::vector<char> reference(image.label.size());
+  bool any = false;
+  for (std::size_t v = 0; v < reference.size(); ++v) {
+    reference[v] = image.label[v] != 0 && is_reference(static_cast<std::size_t>(image.label[v] - 1));
+    any = any || reference[v];
   }
-  constexpr std::uint32_t far = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> d(g.size());
-  for (std::size_t v = 0; v < g.size(); ++v) d[v] = in_phase[v] ? 0u : far;
-  std::vector<double> value, boundary, out;
-  std::vector<std::size_t> vertex;
-  const std::size_t nx = g.count[0], ny = g.count[1], nz = g.count[2];
-  for (std::size_t k = 0; k < nz; ++k)
-    for (std::size_t j = 0; j < ny; ++j)
-      detail::distance_transform_line(&d[g.index(0, j, k)], nx, 1, g.periodic[0], value, vertex, boundary, out);
-  for (std::size_t k = 0; k < nz; ++k)
-    for (std::size_t i = 0; i < nx; ++i)
-      detail::distance_transform_line(&d[g.index(i, 0, k)], ny, nx, g.periodic[1], value, vertex, boundary, out);
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i)
-      detail::distance_transform_line(&d[g.index(i, j, 0)], nz, nx * ny, g.periodic[2], value, vertex, boundary, out);
-  return d;
+  if (!any) detail::throw_invalid(where, "the image holds no voxel of a reference particle");
+  const std::vector<std::uint32_t> d = detail::squared_distance_to_set(image.grid, reference, where);
+  DistanceProfile out;
+  out.bin_width = bin_width;
+  out.voxels.assign(bins, 0);
+  std::vector<std::size_t> pore(bins, 0);
+  const double per_bin = image.grid.voxel_size / bin_width;
+  for (std::size_t v = 0; v < d.size(); ++v) {
+    if (reference[v]) continue;
+    const double bin = std::floor(std::sqrt(static_cast<double>(d[v])) * per_bin);
+    if (!(bin < static_cast<double>(bins))) continue;
+    const auto k = static_cast<std::size_t>(bin);
+    ++out.voxels[k];
+    pore[k] += image.label[v] == 0;
+  }
+  for (std::size_t k = 0; k < bins; ++k) {
+    out.distance.push_back((static_cast<double>(k) + 0.5) * bin_width);
+    out.porosity.push_back(out.voxels[k] > 0 ? static_cast<double>(pore[k]) / static_cast<double>(out.voxels[k]) : 0.0);
+  }
+  return out;
+}
+
+/// Solid fraction of each slice of `image` normal to `axis` (0, 1, 2), in voxel order.
+inline std::vector<double> solid_fraction_along(const PhaseImage& image, int axis) {
+  constexpr const char* where = "solid_fraction_along";
+  if (!(axis >= 0 && axis <= 2)) detail::throw_invalid(where, "axis", axis, "0, 1 or 2");
+  detail::require_labels(image, where);
+  const VoxelGrid& g = image.grid;
+  const auto a = static_cast<std::size_t>(axis);
+  std::vector<std::size_t> solid(g.count[a], 0);
+  for (std::size_t k = 0; k < g.count[2]; ++k)
+    for (std::size_t j = 0; j < g.count[1]; ++j)
+      for (std::size_t i = 0; i < g.count[0]; ++i) {
+        const std::array<std::size_t, 3> at{i, j, k};
+        solid[at[a]] += image.label[g.index(i, j, k)] != 0;
+      }
+  const double per_slice = static_cast<double>(g.size() / g.count[a]);
+  std::vector<double> out;
+  for (const std::size_t s : solid) out.push_back(static_cast<double>(s) / per_slice);
+  return out;
 }
 
 /// When growing solids close the pores (a stand-in for hydration products filling the
