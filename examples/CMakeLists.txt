@@ -30,12 +30,14 @@ endforeach()
 
 # pack_cement --wc: bad values and a clash with --target are refused before anything is made; a
 # small paste at w/c 0.35 compacts to its cement volume fraction, 0.4756 (the w/c the compacted
-# box holds is computed back from its packing fraction), and its pore space spans the box.
+# box holds is computed back from its packing fraction), walled or periodic, and its pore space
+# spans the box.
 if(GRAINPACK_BUILD_TESTS)
   set(wc_checks "--wc 0|2|--wc 0: allowed (0, 100|refuses --wc 0"
                 "--wc 0.35 --target 0.5|2|--wc and --target: allowed one of them|refuses --wc with --target"
                 "--voxel 0.1|2|--voxel 0.1: allowed 0 (no image) or [0.25, 1000] um|refuses --voxel 0.1"
-                "--wc 0.35 --count 80 --threads 1 --frames 0|0|0.350 -> 0.4756 && reached target && holds water for w/c 0.350 && yes / yes / yes|packs 80 grains at w/c 0.35 to 0.4756")
+                "--wc 0.35 --count 80 --threads 1 --frames 0|0|0.350 -> 0.4756 && reached target && holds water for w/c 0.350 && yes / yes / yes|packs 80 grains at w/c 0.35 to 0.4756"
+                "--wc 0.35 --periodic --count 200 --threads 1 --frames 0|0|periodic cube (no walls) && reached target && holds water for w/c 0.350 && yes / yes / yes|packs 200 grains at w/c 0.35 in a periodic box")
   foreach(check IN LISTS wc_checks)
     string(REPLACE "|" ";" fields "${check}")
     list(GET fields 0 arguments)

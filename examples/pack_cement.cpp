@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Cement grains packed as in He et al. (2015), Figures 6(b) and 7(a): 1000 random octahedra
 // (cement_octahedron_set, calibrated to the reference cement's a' = 5.8), longest axis 10-50 um,
-// inserted at random into a walled box (the loose structure), then compacted concurrently: all
-// grains move under DEM (frictionless, Hertz) while the box shrinks, to a target packing
-// fraction (default 0.55), to the cement volume fraction of a paste at --wc (w/c by mass, cement
-// 3.15 and water 1.0 g/cm^3: w/c 0.35, Figure 7(b)'s paste, is 0.4756) or, with --target 0, to
-// jamming. Reports the loose and compacted
-// packing fractions (whole box and bulk away from the walls), the S-V fit of the packed grains
-// against the reference cement, a plane section (section.svg, as Figure 7(a)) with its area
-// fraction beside the volume fraction, the wall profile and the coordination. Writes into
-// --out: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (the run as a time series for
-// ParaView), section.svg, section.dat, sv.csv, profile.csv, history.csv, summary.txt,
-// summary.csv, plot_values.gp and the compacted paste as a voxel image (--voxel um, 0: none):
-// paste.vti for ParaView, paste.img and paste.pimg in VCCTL's format (grains as C3S), with the
-// porosity and percolation of its pore space, and the growth of the grains that closes it, in
-// the summary; examples/plot/pack_cement.gp draws pack_cement.png from them
-// (the pack_cement_run target does both).
+// inserted at random into a walled box (the loose structure; --periodic: a periodic box, no wall
+// effect), then compacted concurrently: all grains move under DEM (frictionless, Hertz) while
+// the box shrinks, to a target packing fraction (default 0.55), to the cement volume fraction of
+// a paste at --wc (w/c by mass, cement 3.15 and water 1.0 g/cm^3: w/c 0.35, Figure 7(b)'s paste,
+// is 0.4756) or, with --target 0, to jamming. Reports the loose and compacted packing fractions
+// (whole box and bulk away from the walls), the S-V fit of the packed grains against the
+// reference cement, a plane section (section.svg, as Figure 7(a)) with its area fraction beside
+// the volume fraction, the wall profile and the coordination. Writes into --out: loose.csv/.vtp,
+// dense.csv/.vtp, vtk/compaction.pvd (the run as a time series for ParaView), section.svg,
+// section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp and
+// the compacted paste as a voxel image (--voxel um, 0: none): paste.vti for ParaView, paste.img
+// and paste.pimg in VCCTL's format (grains as C3S), with the porosity and percolation of its
+// pore space, and the growth of the grains that closes it, in the summary;
+// examples/plot/pack_cement.gp draws pack_cement.png from them (the pack_cement_run target does
+// both).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
     examples::add_compaction_options(line, settings);
     PasteMix paste;
     double voxel_um = 2.0;
+    bool periodic = false;
+    line.flag("--periodic", periodic, "a periodic box (no walls, no wall effect) instead of the walled one");
     line.option("--voxel", voxel_um, "voxel edge of the paste's voxel image in um, [0.25, 1000] or 0 for none (VCCTL uses 1)");
     line.option("--wc", paste.water_cement_ratio,
                 "water/cement mass ratio of the paste, (0, 100]: compacts to its cement volume fraction "
@@ -97,13 +99,15 @@ int main(int argc, char** argv) {
     // Cement (3150 kg/m^3) with the soft DEM modulus; frictionless, so that the compaction
     // reaches the dense random state of the shapes rather than a frictional loose one.
     const Material cement{3150.0, 1e7, 0.3, 0.3, 0.0, 0.0};
-    World<ConvexPolyhedron> world(run.on_threads(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}), {cement});
+    const Container loose_box = examples::loose_cube(particles, settings.loose, periodic);
+    World<ConvexPolyhedron> world(
+        run.on_threads(with_container(WorldDef{.gravity = Vec3::Zero(), .local_damping = 0.1}, loose_box)), {cement});
     examples::ProgressBar bar;
     examples::History history;
     std::printf("pack_cement: %zu random octahedra, longest axis 10-50 um, seed %llu\n", run.count, run.seed);
     const CompactionOptions compaction = settings.options();
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0);
+        world, std::move(particles), rng, loose_box, compaction, run, bar, history, "m", 1.0);
     const CompactionResult& r = packed.compaction;
 
     // A section like Figure 7(a): grey grains on a light ground (the scale bar is black).

@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
     std::printf("pack_crushed_rock: %zu polyhedra (Table 2, revised), Fuller q = %g on %g-%g mm, seed %llu\n",
                 run.count, q, d_min, d_max, run.seed);
     const CompactionOptions compaction = settings.options();
+    const Container loose_box = examples::loose_cube(particles, settings.loose, false);
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0);
+        world, std::move(particles), rng, loose_box, compaction, run, bar, history, "m", 1.0);
     const Container& box = packed.compaction.container;
     const examples::DenseAnalysis dense =
         examples::analyse_dense(world, box, d_max * mm, 0.1 * d_min * mm, run, "m", 1.0);

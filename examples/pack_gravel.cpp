@@ -115,8 +115,9 @@ int main(int argc, char** argv) {
                 run.count, spec.elongation_min, spec.flatness_min, run.seed);
     const CompactionOptions compaction = settings.options();
     const MeshOptions coarse{.relative_element_size = 0.6};  // VTK: about 130 triangles a grain
+    const Container loose_box = examples::loose_cube(particles, settings.loose, false);
     const examples::CompactionRun packed = examples::insert_and_compact(
-        world, std::move(particles), rng, settings.loose, compaction, run, bar, history, "m", 1.0, coarse);
+        world, std::move(particles), rng, loose_box, compaction, run, bar, history, "m", 1.0, coarse);
     const Container& box = packed.compaction.container;
     SvgOptions svg;
     svg.particle_fill = "#c8a878";

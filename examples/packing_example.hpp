@@ -429,21 +429,29 @@ struct CompactionRun {
   double insertion_seconds = 0.0, compaction_seconds = 0.0;
 };
 
-/// Random insertion of `particles` into a walled cube sized for packing fraction `loose` (the
-/// loose structure: loose.csv, loose.vtp), then compact() in it with `options` (progress
-/// bar, history and the VTK series vtk/compaction.pvd added here). Lengths in the files are in
-/// `unit` = metres x scale.
+/// The cube that holds `particles` at packing fraction `loose` (--loose, (0, 0.35]): walled, or
+/// periodic along every axis (no walls, no wall effect; the World's domain must be this cube).
 template <grainpack::Shape S>
-CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpack::SampledParticle<S>> particles,
-                                 grainpack::Rng& rng, double loose, grainpack::CompactionOptions options,
-                                 const RunOptions& run, ProgressBar& bar, History& history, const std::string& unit,
-                                 double scale, const grainpack::MeshOptions& mesh = {}) {
-  using namespace grainpack;
+grainpack::Container loose_cube(const std::vector<grainpack::SampledParticle<S>>& particles, double loose, bool periodic) {
   if (!(loose > 0.0 && loose <= 0.35)) throw std::invalid_argument(format("--loose %g: allowed (0, 0.35]", loose));
-  CompactionRun out;
   double solid = 0.0;
   for (const auto& p : particles) solid += p.volume;
-  out.loose_box = Container{Vec3::Zero(), Vec3::Constant(std::cbrt(solid / loose))};
+  return grainpack::Container{grainpack::Vec3::Zero(), grainpack::Vec3::Constant(std::cbrt(solid / loose)),
+                              {periodic, periodic, periodic}};
+}
+
+/// Random insertion of `particles` into `loose_box` (loose_cube; the loose structure: loose.csv,
+/// loose.vtp), then compact() in it with `options` (progress bar, history and the VTK series
+/// vtk/compaction.pvd added here). Lengths in the files are in `unit` = metres x scale.
+template <grainpack::Shape S>
+CompactionRun insert_and_compact(grainpack::World<S>& world, std::vector<grainpack::SampledParticle<S>> particles,
+                                 grainpack::Rng& rng, const grainpack::Container& loose_box,
+                                 grainpack::CompactionOptions options, const RunOptions& run, ProgressBar& bar,
+                                 History& history, const std::string& unit, double scale,
+                                 const grainpack::MeshOptions& mesh = {}) {
+  using namespace grainpack;
+  CompactionRun out;
+  out.loose_box = loose_box;
   world.add_walls(container_walls(out.loose_box));
 
   InsertionOptions insertion;
@@ -499,7 +507,8 @@ DenseAnalysis analyse_dense(const grainpack::World<S>& world, const grainpack::C
   using namespace grainpack;
   DenseAnalysis out;
   const Eigen::AlignedBox3d region = box_of(box);
-  out.margin = std::min(margin, 0.3 * box.extent().minCoeff());
+  // No wall zone in a periodic box: its bulk is all of it.
+  out.margin = box.periodic[0] ? 0.0 : std::min(margin, 0.3 * box.extent().minCoeff());
   out.bulk_fraction = bulk_packing_fraction(world, region, out.margin);
   const SectionPlane plane{box.centre(), Vec3::UnitZ()};
   svg.length_unit = unit;
@@ -521,6 +530,7 @@ inline void add_compaction_rows(Summary& summary, const CompactionRun& run, cons
                                 const grainpack::CompactionOptions& options, const std::string& unit, double scale,
                                 const std::string& literature) {
   const grainpack::CompactionResult& r = run.compaction;
+  summary.add("container", r.container.periodic[0] ? "periodic cube (no walls)" : "walled cube");
   summary.add("particles placed", format("%zu of %zu", run.insertion.placed, run.insertion.requested));
   summary.add("loose packing fraction (random insertion)", format("%.4f", run.loose_fraction),
               "set by --loose; random sequential addition saturates near 0.38 (spheres)");
@@ -542,10 +552,11 @@ inline void add_compaction_rows(Summary& summary, const CompactionRun& run, cons
   summary.add("200 random z-sections: mean area fraction",
               format("%.4f +- %.4f", dense.sections.mean, dense.sections.standard_error),
               format("volume fraction inside the walls %.4f", dense.inside_fraction));
-  summary.add("floor profile: first slab / peak",
+  const bool periodic = r.container.periodic[2];
+  summary.add(periodic ? "profile along z (periodic, no wall): first slab / peak" : "floor profile: first slab / peak",
               format("%.3f / %.3f", dense.profile.fraction.front(),
                      *std::max_element(dense.profile.fraction.begin(), dense.profile.fraction.end())),
-              "spheres: 0 at the wall, peak at one radius (Desmond & Weeks 2009)");
+              periodic ? "flat: no wall effect" : "spheres: 0 at the wall, peak at one radius (Desmond & Weeks 2009)");
   summary.add("mean coordination (with walls)",
               format("%.2f (%.2f), %zu rattlers", dense.coordination.mean, dense.coordination.mean_with_walls,
                      dense.coordination.rattlers));
