@@ -12,8 +12,9 @@
 // dense.csv/.vtp, vtk/compaction.pvd (the run as a time series for ParaView), section.svg,
 // section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp and
 // the compacted paste as a voxel image (--voxel um, 0: none): paste.vti for ParaView, paste.img
-// and paste.pimg in VCCTL's format (grains as C3S), with the porosity and percolation of its
-// pore space, and the growth of the grains that closes it, in the summary;
+// and paste.pimg in VCCTL's format (grains as C3S), pore_sizes.csv (the continuous pore size
+// distribution), with the porosity and percolation of its pore space, and the growth of the
+// grains that closes it, in the summary;
 // examples/plot/pack_cement.gp draws pack_cement.png from them (the pack_cement_run target does
 // both).
 #include <algorithm>
@@ -121,6 +122,7 @@ int main(int argc, char** argv) {
     // a whole number of voxels), grains as C3S, and the connectivity of the water-filled pores.
     std::optional<PhaseConnectivity> pores;
     PoreDepercolation closing;
+    double median_pore_radius = 0.0;
     PhaseImage image;
     if (voxel_um > 0.0) {
       const double edge = r.container.extent().x();
@@ -131,6 +133,18 @@ int main(int argc, char** argv) {
       write_vcctl_particle_image(run.out / "paste.pimg", image);
       pores = phase_connectivity(image, Phase::pore);
       closing = pore_depercolation(image, 0);
+      // The continuous pore size distribution in half-voxel steps up to the widest pore.
+      const std::vector<std::uint32_t> to_solid = squared_distance_to(image, Phase::solid);
+      const double widest = std::sqrt(static_cast<double>(*std::max_element(to_solid.begin(), to_solid.end())));
+      std::vector<double> radii;
+      for (double r = 0.5; r <= widest + 0.5; r += 0.5) radii.push_back(r * voxel);
+      const PoreSizeDistribution sizes = pore_size_distribution(image, radii);
+      const auto file = examples::open_output(run.out, "pore_sizes.csv");
+      std::fprintf(file.get(), "radius_um,pore_volume_fraction_in_balls_of_this_radius_or_more\n");
+      for (std::size_t k = 0; k < radii.size(); ++k) {
+        std::fprintf(file.get(), "%.4g,%.6f\n", radii[k] / um, sizes.covered[k]);
+        if (sizes.covered[k] >= 0.5) median_pore_radius = radii[k];
+      }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -158,6 +172,8 @@ int main(int argc, char** argv) {
                   format("%.4f, %s / %s / %s, %zu clusters, largest %.1f%%", pores->phase_fraction, yes(pores->spans[0]),
                          yes(pores->spans[1]), yes(pores->spans[2]), pores->clusters,
                          100.0 * pores->largest_cluster_fraction));
+      summary.add("pore size (pore_sizes.csv): half the pores in balls of radius",
+                  format("%.2f um or more", median_pore_radius / um), "continuous pore size distribution (Muench & Holzer 2008)");
       if (closing.spans) {
         summary.add("pores close along x when the grains grow by",
                     format("%.2f um, at porosity %.4f", closing.dilation / um, closing.porosity),
@@ -176,7 +192,7 @@ int main(int argc, char** argv) {
     }
     std::printf("\nwrote %s: loose.csv/.vtp, dense.csv/.vtp, vtk/compaction.pvd (%zu frames), section.svg,\n"
                 "  section.dat, sv.csv, profile.csv, history.csv, summary.txt, summary.csv, plot_values.gp%s\n",
-                run.out.c_str(), packed.frames, pores ? ",\n  paste.vti, paste.img, paste.pimg" : "");
+                run.out.c_str(), packed.frames, pores ? ",\n  paste.vti, paste.img, paste.pimg, pore_sizes.csv" : "");
     return 0;
   });
 }

@@ -406,3 +406,64 @@ TEST_CASE("porosity_by_distance and solid_fraction_along: the ITZ of a layered p
                     Catch::Contains("bin_width"));
   CHECK_THROWS_WITH(grainpack::solid_fraction_along(image, -1), Catch::Contains("axis"));
 }
+
+TEST_CASE("pore_size_distribution: the definition by brute force, and a slit pore", "[structure][voxel]") {
+  // Brute force of the definition: a ball of radius r fits at a pore voxel c when every solid
+  // voxel centre is at least r from c; it covers the voxel centres closer than r to c.
+  grainpack::Rng rng(5);
+  const auto squared_gap = [](const grainpack::VoxelGrid& g, std::size_t v, std::size_t w) {
+    double sum = 0.0;
+    const std::array<std::size_t, 3> a{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+    const std::array<std::size_t, 3> b{w % g.count[0], (w / g.count[0]) % g.count[1], w / (g.count[0] * g.count[1])};
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      double gap = std::abs(static_cast<double>(a[axis]) - static_cast<double>(b[axis]));
+      if (g.periodic[axis]) gap = std::min(gap, static_cast<double>(g.count[axis]) - gap);
+      sum += gap * gap;
+    }
+    return sum;
+  };
+  for (const int periodic : {0, 5, 7}) {
+    grainpack::PhaseImage image;
+    image.grid.voxel_size = 0.5;
+    image.grid.count = {11, 9, 7};
+    image.grid.periodic = {(periodic & 1) != 0, (periodic & 2) != 0, (periodic & 4) != 0};
+    image.label.resize(image.grid.size());
+    for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < 0.08 ? 1u : 0u;
+    const std::vector<double> radii{0.25, 0.5, 0.75, 1.0, 1.3, 2.0};
+    const auto psd = grainpack::pore_size_distribution(image, radii);
+    const auto& g = image.grid;
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+      const double r = radii[k] / g.voxel_size;
+      std::size_t pores = 0, covered = 0;
+      for (std::size_t y = 0; y < g.size(); ++y) {
+        if (image.label[y] != 0) continue;
+        ++pores;
+        bool hit = false;
+        for (std::size_t c = 0; c < g.size() && !hit; ++c) {
+          if (image.label[c] != 0 || !(squared_gap(g, c, y) < r * r)) continue;
+          bool fits = true;
+          for (std::size_t w = 0; w < g.size() && fits; ++w) fits = image.label[w] == 0 || squared_gap(g, c, w) >= r * r;
+          hit = fits;
+        }
+        covered += hit;
+      }
+      INFO("periodic mask " << periodic << ", radius " << radii[k]);
+      CHECK(psd.covered[k] == static_cast<double>(covered) / static_cast<double>(pores));
+    }
+    for (std::size_t k = 1; k < radii.size(); ++k) CHECK(psd.covered[k] <= psd.covered[k - 1]);
+  }
+  // A slit pore 6 voxels wide between solid slabs (periodic in x and y): balls of radius up to 3
+  // voxel edges, half the width, fit at its two middle layers (3 edges from the nearest solid
+  // voxel centre) and cover all of it; beyond 3 none fits.
+  grainpack::PhaseImage slit;
+  slit.grid.voxel_size = 1.0;
+  slit.grid.count = {8, 8, 10};
+  slit.grid.periodic = {true, true, false};
+  slit.label.assign(slit.grid.size(), 1);
+  for (std::size_t k = 2; k < 8; ++k)
+    for (std::size_t j = 0; j < 8; ++j)
+      for (std::size_t i = 0; i < 8; ++i) slit.label[slit.grid.index(i, j, k)] = 0;
+  const auto psd = grainpack::pore_size_distribution(slit, {1.0, 3.0, 3.1, 4.0});
+  CHECK(psd.covered == std::vector<double>{1.0, 1.0, 0.0, 0.0});
+  CHECK_THROWS_WITH(grainpack::pore_size_distribution(slit, {-1.0}), Catch::Contains("radius"));
+}

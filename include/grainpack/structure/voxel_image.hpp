@@ -593,4 +593,45 @@ inline PoreDepercolation pore_depercolation(const PhaseImage& image, int axis) {
   return out;
 }
 
+/// The continuous pore size distribution of an image (Muench & Holzer 2008): for each radius,
+/// the fraction of the pore volume covered by balls of at least that radius that fit in the
+/// pores. A ball of radius r (voxel edges) centred at a pore voxel fits when no solid voxel
+/// centre lies closer than r to its centre; it covers the voxels whose centres lie closer than r
+/// to its centre. Decreasing in r; a pore of width w is covered up to r about w / 2.
+struct PoreSizeDistribution {
+  std::vector<double> radius;   ///< grid length unit, as given
+  std::vector<double> covered;  ///< fraction of the pore voxels covered at that radius
+};
+
+/// pore_size_distribution at each of `radii` (grid length unit, finite and > 0): one distance
+/// transform of the pores and one of the fitting centres per radius. Throws
+/// std::invalid_argument for a bad radius or an image without pores.
+inline PoreSizeDistribution pore_size_distribution(const PhaseImage& image, const std::vector<double>& radii) {
+  constexpr const char* where = "pore_size_distribution";
+  for (const double r : radii) detail::require_positive(where, "radius", r);
+  const std::vector<char> pore = detail::phase_mask(image, Phase::pore, where);
+  const auto pore_count = static_cast<std::size_t>(std::count(pore.begin(), pore.end(), char{1}));
+  if (pore_count == 0) detail::throw_invalid(where, "the image has no pore voxel");
+  const std::vector<std::uint32_t> to_solid = squared_distance_to(image, Phase::solid);
+  PoreSizeDistribution out;
+  out.radius = radii;
+  std::vector<char> centres(pore.size());
+  for (const double radius : radii) {
+    const double r = radius / image.grid.voxel_size;
+    const double r2 = r * r;
+    bool any = false;
+    for (std::size_t v = 0; v < pore.size(); ++v) {
+      centres[v] = pore[v] && static_cast<double>(to_solid[v]) >= r2;
+      any = any || centres[v];
+    }
+    std::size_t covered = 0;
+    if (any) {
+      const std::vector<std::uint32_t> to_centre = detail::squared_distance_to_set(image.grid, centres, where);
+      for (std::size_t v = 0; v < pore.size(); ++v) covered += pore[v] && static_cast<double>(to_centre[v]) < r2;
+    }
+    out.covered.push_back(static_cast<double>(covered) / static_cast<double>(pore_count));
+  }
+  return out;
+}
+
 }  // namespace grainpack
