@@ -104,3 +104,33 @@ TEST_CASE("write_vcctl_phase_image: VCCTL's header, one phase id per voxel, x fa
                     Catch::Contains("phase id") && Catch::Contains("[0, 255]"));
   CHECK_THROWS_WITH(grainpack::write_vcctl_particle_image(dir / "missing/dir/x.pimg", image), Catch::Contains("missing"));
 }
+
+TEST_CASE("write_raw_image: little-endian labels, x fastest, and a header that says so", "[io][voxel]") {
+  const grainpack::PhaseImage image = three_grains();
+  const io_test::ScratchDirectory dir("voxel_raw");
+  grainpack::write_raw_image(dir / "paste.raw", image);
+  const std::string bytes = io_test::slurp(dir / "paste.raw");
+  REQUIRE(bytes.size() == 4 * image.label.size());
+  for (std::size_t v = 0; v < image.label.size(); ++v) {
+    std::uint32_t value = 0;
+    for (int b = 0; b < 4; ++b) value |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[4 * v + b])) << (8 * b);
+    REQUIRE(value == image.label[v]);
+  }
+  std::istringstream header(io_test::slurp(dir / "paste.raw.txt"));
+  std::string line;
+  std::getline(header, line);
+  CHECK(line == "# grainpack voxel image: paste.raw");
+  std::string key;
+  double value = 0.0;
+  header >> key >> value;
+  CHECK((key == "size_x" && value == 40));
+  header >> key >> value;
+  CHECK((key == "size_y" && value == 30));
+  header >> key >> value;
+  CHECK((key == "size_z" && value == 20));
+  header >> key >> value;
+  CHECK((key == "voxel_size" && value == 1e-6));
+  CHECK(io_test::slurp(dir / "paste.raw.txt").find("type uint32\nbyte_order little_endian\norder x_fastest\n") !=
+        std::string::npos);
+  CHECK_THROWS_WITH(grainpack::write_raw_image(dir / "missing" / "x.raw", image), Catch::Contains("missing"));
+}

@@ -6,6 +6,10 @@
 // - VTK XML ImageData (.vti), for ParaView: one cell array "label" (UInt32: 0 pore, else 1 +
 //   the particle's dense index) and "solid" (UInt8), the grid's origin and spacing in the
 //   structure's length unit.
+// - A raw array (write_raw_image): the labels as little-endian UInt32, x fastest, in <path>, and
+//   a small text header beside it in <path>.txt (dimensions, voxel size, origin, type, byte
+//   order, what the values mean), for NumPy (numpy.fromfile(path, '<u4').reshape(nz, ny, nx)),
+//   ImageJ/Fiji or ParaView's raw reader.
 // - The image format of NIST's VCCTL (the successor of CEMHYD3D): a text header
 //     Version: 7.0
 //     X_Size: <nx>
@@ -134,6 +138,38 @@ inline void write_vcctl_particle_image(const std::filesystem::path& path, const 
                                        double micrometres_per_unit = 1e6) {
   detail::write_vcctl_file("write_vcctl_particle_image", path, image, micrometres_per_unit,
                            [](std::uint32_t label) { return static_cast<long long>(label); });
+}
+
+/// Writes the labels of `image` as a raw array (see the top of this file) to `path` and its
+/// header to `path` + ".txt". Throws std::runtime_error naming a path that cannot be written.
+inline void write_raw_image(const std::filesystem::path& path, const PhaseImage& image) {
+  constexpr const char* where = "write_raw_image";
+  detail::require_labels(image, where);
+  const VoxelGrid& g = image.grid;
+  std::string bytes;
+  bytes.reserve(4 * image.label.size());
+  for (const std::uint32_t label : image.label) {
+    for (int b = 0; b < 4; ++b) bytes += static_cast<char>((label >> (8 * b)) & 0xffu);
+  }
+  detail::write_text_file(where, path, bytes, true);
+  std::string header = "# grainpack voxel image: " + path.filename().string() + "\nsize_x ";
+  detail::append_number(header, g.count[0]);
+  header += "\nsize_y ";
+  detail::append_number(header, g.count[1]);
+  header += "\nsize_z ";
+  detail::append_number(header, g.count[2]);
+  header += "\nvoxel_size ";
+  detail::append_number(header, g.voxel_size);
+  header += "\norigin ";
+  for (int a = 0; a < 3; ++a) {
+    detail::append_number(header, g.origin[a]);
+    header += a < 2 ? " " : "\n";
+  }
+  header += "type uint32\nbyte_order little_endian\norder x_fastest\n"
+            "values 0 pore, else 1 + the particle's dense index\n";
+  std::filesystem::path header_path = path;
+  header_path += ".txt";
+  detail::write_text_file(where, header_path, header, false);
 }
 
 }  // namespace grainpack
