@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       const std::vector<std::uint32_t> to_solid = squared_distance_to(image, Phase::solid);
       const double widest = std::sqrt(static_cast<double>(*std::max_element(to_solid.begin(), to_solid.end())));
       std::vector<double> radii;
-      for (double r = 0.5; r <= widest + 0.5; r += 0.5) radii.push_back(r * voxel);
+      for (int k = 1; 0.5 * k <= widest + 0.5; ++k) radii.push_back(0.5 * k * voxel);
       const PoreSizeDistribution sizes = pore_size_distribution(image, radii);
       const auto file = examples::open_output(run.out, "pore_sizes.csv");
       std::fprintf(file.get(), "radius_um,pore_volume_fraction_in_balls_of_this_radius_or_more\n");
