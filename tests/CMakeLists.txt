@@ -46,7 +46,9 @@ foreach(group IN LISTS grainpack_test_groups)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_precompile_headers(${name} REUSE_FROM grainpack_test_pch)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ${GRAINPACK_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 0)
-  catch_discover_tests(${name} TEST_PREFIX "${group}: " DISCOVERY_MODE PRE_TEST)
+  # -w NoTests: a test whose name the spec does not match (a ';' in it splits the name) fails
+  # instead of passing without running.
+  catch_discover_tests(${name} TEST_PREFIX "${group}: " DISCOVERY_MODE PRE_TEST EXTRA_ARGS -w NoTests)
   # One executable per file too, outside `all`, for working on one file:
   # tests/shapes/test_ellipsoid.cpp -> `cmake --build build --target shapes_test_ellipsoid`.
   foreach(source IN LISTS grainpack_test_sources_${group})

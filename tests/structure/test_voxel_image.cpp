@@ -111,7 +111,7 @@ TEST_CASE("voxelize: a World draws the voxels of the same particles held by a ho
   CHECK(std::count(from_world.label.begin(), from_world.label.end(), 2u) > 100);
 }
 
-TEST_CASE("voxelize: periodic images wrap into the grid; overlaps go to the lower index", "[structure][voxel]") {
+TEST_CASE("voxelize: periodic images wrap into the grid and overlaps go to the lower index", "[structure][voxel]") {
   // A sphere across the periodic corner draws exactly the voxels of the same sphere in the
   // middle, moved by a whole number of voxels (the centres sit at the same offsets).
   const double h = 1.0 / 32;
