@@ -36,6 +36,24 @@ namespace {
 
 const Eigen::Quaterniond turned = Eigen::Quaterniond(0.8, 0.3, -0.4, 0.34).normalized();
 
+/// The (i, j, k) of voxel v: the inverse of VoxelGrid::index.
+std::array<std::size_t, 3> coordinates(const grainpack::VoxelGrid& g, std::size_t v) {
+  return {v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+}
+
+/// Voxel noise: each voxel solid (label 1) with probability p; bit a of `periodic_mask` makes
+/// axis a periodic.
+grainpack::PhaseImage random_image(std::array<std::size_t, 3> count, int periodic_mask, double voxel_size, double p,
+                                   grainpack::Rng& rng) {
+  grainpack::PhaseImage image;
+  image.grid.voxel_size = voxel_size;
+  image.grid.count = count;
+  image.grid.periodic = {(periodic_mask & 1) != 0, (periodic_mask & 2) != 0, (periodic_mask & 4) != 0};
+  image.label.resize(image.grid.size());
+  for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < p ? 1u : 0u;
+  return image;
+}
+
 std::size_t solid_count(const grainpack::PhaseImage& image) {
   return static_cast<std::size_t>(std::count_if(image.label.begin(), image.label.end(), [](std::uint32_t l) { return l != 0; }));
 }
@@ -177,7 +195,7 @@ grainpack::PhaseConnectivity reference_connectivity(const grainpack::PhaseImage&
       std::vector<std::size_t> queue{seed};
       for (std::size_t q = 0; q < queue.size(); ++q) {
         const std::size_t v = queue[q];
-        const std::array<std::size_t, 3> at{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+        const std::array<std::size_t, 3> at = coordinates(g, v);
         for (std::size_t a = 0; a < 3; ++a) {
           for (const int step : {-1, 1}) {
             auto c = at;
@@ -214,7 +232,7 @@ grainpack::PhaseConnectivity reference_connectivity(const grainpack::PhaseImage&
     const int n = fill(wrap, id);
     std::vector<int> touches(static_cast<std::size_t>(n) + 1, 0);
     for (std::size_t v = 0; v < g.size(); ++v) {
-      const std::array<std::size_t, 3> at{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+      const std::array<std::size_t, 3> at = coordinates(g, v);
       if (at[a] == 0) touches[static_cast<std::size_t>(id[v])] |= 1;
       if (at[a] + 1 == g.count[a]) touches[static_cast<std::size_t>(id[v])] |= 2;
     }
@@ -236,12 +254,7 @@ TEST_CASE("phase_connectivity: random images agree with a breadth-first search",
                             std::array<std::size_t, 3>{2, 2, 17}, std::array<std::size_t, 3>{16, 16, 16}}) {
     for (int periodic = 0; periodic < 8; ++periodic) {
       for (const double p : {0.2, 0.31, 0.45, 0.7}) {
-        grainpack::PhaseImage image;
-        image.grid.voxel_size = 1.0;
-        image.grid.count = count;
-        image.grid.periodic = {(periodic & 1) != 0, (periodic & 2) != 0, (periodic & 4) != 0};
-        image.label.resize(image.grid.size());
-        for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < p ? 1u : 0u;
+        const grainpack::PhaseImage image = random_image(count, periodic, 1.0, p, rng);
         for (const Phase phase : {Phase::solid, Phase::pore}) {
           INFO("grid " << count[0] << " x " << count[1] << " x " << count[2] << ", periodic mask " << periodic
                        << ", occupation " << p << ", phase " << (phase == Phase::solid ? "solid" : "pore"));
@@ -316,20 +329,15 @@ TEST_CASE("squared_distance_to: exact against brute force, periodic or not", "[s
                             std::array<std::size_t, 3>{13, 2, 11}}) {
     for (int periodic = 0; periodic < 8; ++periodic) {
       for (const double p : {0.02, 0.3}) {
-        grainpack::PhaseImage image;
-        image.grid.voxel_size = 1.0;
-        image.grid.count = count;
-        image.grid.periodic = {(periodic & 1) != 0, (periodic & 2) != 0, (periodic & 4) != 0};
-        image.label.resize(image.grid.size());
-        for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < p ? 1u : 0u;
+        const grainpack::PhaseImage image = random_image(count, periodic, 1.0, p, rng);
         const auto d = grainpack::squared_distance_to(image, Phase::solid);
         const auto& g = image.grid;
         for (std::size_t v = 0; v < g.size(); ++v) {
           std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
-          const std::array<std::size_t, 3> a{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
+          const std::array<std::size_t, 3> a = coordinates(g, v);
           for (std::size_t w = 0; w < g.size(); ++w) {
             if (image.label[w] == 0) continue;
-            const std::array<std::size_t, 3> b{w % g.count[0], (w / g.count[0]) % g.count[1], w / (g.count[0] * g.count[1])};
+            const std::array<std::size_t, 3> b = coordinates(g, w);
             std::uint32_t sum = 0;
             for (std::size_t axis = 0; axis < 3; ++axis) {
               auto gap = static_cast<long>(a[axis]) - static_cast<long>(b[axis]);
@@ -413,8 +421,8 @@ TEST_CASE("pore_size_distribution: the definition by brute force, and a slit por
   grainpack::Rng rng(5);
   const auto squared_gap = [](const grainpack::VoxelGrid& g, std::size_t v, std::size_t w) {
     double sum = 0.0;
-    const std::array<std::size_t, 3> a{v % g.count[0], (v / g.count[0]) % g.count[1], v / (g.count[0] * g.count[1])};
-    const std::array<std::size_t, 3> b{w % g.count[0], (w / g.count[0]) % g.count[1], w / (g.count[0] * g.count[1])};
+    const std::array<std::size_t, 3> a = coordinates(g, v);
+    const std::array<std::size_t, 3> b = coordinates(g, w);
     for (std::size_t axis = 0; axis < 3; ++axis) {
       double gap = std::abs(static_cast<double>(a[axis]) - static_cast<double>(b[axis]));
       if (g.periodic[axis]) gap = std::min(gap, static_cast<double>(g.count[axis]) - gap);
@@ -423,12 +431,7 @@ TEST_CASE("pore_size_distribution: the definition by brute force, and a slit por
     return sum;
   };
   for (const int periodic : {0, 5, 7}) {
-    grainpack::PhaseImage image;
-    image.grid.voxel_size = 0.5;
-    image.grid.count = {11, 9, 7};
-    image.grid.periodic = {(periodic & 1) != 0, (periodic & 2) != 0, (periodic & 4) != 0};
-    image.label.resize(image.grid.size());
-    for (std::uint32_t& l : image.label) l = grainpack::uniform01(rng) < 0.08 ? 1u : 0u;
+    const grainpack::PhaseImage image = random_image({11, 9, 7}, periodic, 0.5, 0.08, rng);
     const std::vector<double> radii{0.25, 0.5, 0.75, 1.0, 1.3, 2.0};
     const auto psd = grainpack::pore_size_distribution(image, radii);
     const auto& g = image.grid;

@@ -141,13 +141,8 @@ inline CsvParticleList parse_particle_csv(std::string_view content, const std::f
   const auto fail = [&](const std::string& what) {
     throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
   };
-  while (begin < content.size()) {
-    std::size_t end = content.find('\n', begin);
-    if (end == std::string::npos) end = content.size();
-    std::string_view line(content.data() + begin, end - begin);
-    begin = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  std::string_view line;
+  while (next_line(content, begin, line, line_number)) {
     if (line.empty()) continue;
     if (line.front() == '#') {
       const auto unit = line.find("length unit: ");

@@ -315,13 +315,8 @@ inline TriangleMesh parse_obj(std::string_view content, const std::filesystem::p
     }
     return out;
   };
-  while (begin < content.size()) {
-    std::size_t end = content.find('\n', begin);
-    if (end == std::string::npos) end = content.size();
-    std::string_view line(content.data() + begin, end - begin);
-    begin = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  std::string_view line;
+  while (detail::next_line(content, begin, line, line_number)) {
     const std::vector<std::string_view> w = words(line);
     if (w.empty() || w[0].front() == '#') continue;
     if (w[0] == "v") {
@@ -403,14 +398,9 @@ inline TriangleMesh parse_stl(std::string_view content, const std::filesystem::p
     const auto fail = [&](const std::string& what) {
       throw_file_error(where, path, "line " + std::to_string(line_number) + ": " + what);
     };
-    while (begin < content.size() && !ended) {
-      std::size_t end = content.find('\n', begin);
-      if (end == std::string::npos) end = content.size();
-      std::string_view line(content.data() + begin, end - begin);
-      begin = end + 1;
-      ++line_number;
+    std::string_view line;
+    while (!ended && next_line(content, begin, line, line_number)) {
       while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       if (line.substr(0, 7) == "vertex ") {
         if (!in_loop) fail("a vertex outside 'outer loop' ... 'endloop'");
         Vec3 p;
@@ -455,17 +445,13 @@ inline std::vector<Vec3> parse_point_cloud(std::string_view content, const std::
   constexpr std::string_view where = "read_point_cloud";
   std::vector<Vec3> points;
   std::size_t begin = 0, line_number = 0;
-  while (begin < content.size()) {
-    std::size_t end = content.find('\n', begin);
-    if (end == std::string::npos) end = content.size();
-    std::string_view line(content.data() + begin, end - begin);
-    begin = end + 1;
-    ++line_number;
+  std::string_view line;
+  while (next_line(content, begin, line, line_number)) {
     // Fields split at spaces, tabs, commas and semicolons; '#' starts a comment.
     std::vector<std::string_view> fields;
     std::size_t k = 0;
     while (k < line.size() && line[k] != '#') {
-      const auto separator = [&](char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; };
+      const auto separator = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; };
       while (k < line.size() && separator(line[k])) ++k;
       const std::size_t start = k;
       while (k < line.size() && line[k] != '#' && !separator(line[k])) ++k;

@@ -92,6 +92,19 @@ inline void append_number(std::string& out, std::size_t value) {
 }
 inline void append_number(std::string& out, int value) { append_number(out, static_cast<long long>(value)); }
 
+/// The next line of `content` from `begin` (which moves past it), without its '\n' and a
+/// trailing '\r'; `number` counts the lines read. False at the end of the content.
+inline bool next_line(std::string_view content, std::size_t& begin, std::string_view& line, std::size_t& number) {
+  if (begin >= content.size()) return false;
+  std::size_t end = content.find('\n', begin);
+  if (end == std::string_view::npos) end = content.size();
+  line = content.substr(begin, end - begin);
+  begin = end + 1;
+  ++number;
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return true;
+}
+
 /// Parses all of `text` as a number; false if anything is left over or it does not parse.
 template <class T>
 bool parse_number(std::string_view text, T& value) {
